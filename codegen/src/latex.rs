@@ -692,6 +692,7 @@ impl<'a> EntryRenderer<'a> {
                 Func::Exp => self.apply("\\exp", &rs),
                 Func::Ln => self.apply("\\ln", &rs),
                 Func::Abs => R::atom(format!("\\lvert {} \\rvert", rs[0].s)),
+                Func::Acos => self.apply("\\arccos", &rs),
                 Func::Atan => self.apply("\\arctan", &rs),
                 Func::Atan2 => self.apply("\\operatorname{atan2}", &rs),
                 Func::Powf => {

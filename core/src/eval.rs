@@ -43,6 +43,7 @@ fn value(g: &Graph, id: Id, inputs: &[Vec<f64>], cache: &mut Vec<Option<f64>>) -
                 Func::Exp => xs[0].exp(),
                 Func::Ln => xs[0].ln(),
                 Func::Abs => xs[0].abs(),
+                Func::Acos => xs[0].acos(),
                 Func::Atan => xs[0].atan(),
                 Func::Atan2 => xs[0].atan2(xs[1]),
                 Func::Powf => xs[0].powf(xs[1]),

@@ -195,6 +195,7 @@ pub enum Func {
     Exp,
     Ln,
     Abs,
+    Acos,
     Atan,
     Atan2,
     Powf,
@@ -211,6 +212,7 @@ impl Func {
             Func::Exp => "exp",
             Func::Ln => "ln",
             Func::Abs => "abs",
+            Func::Acos => "acos",
             Func::Atan => "atan",
             Func::Atan2 => "atan2",
             Func::Powf => "powf",
@@ -226,13 +228,14 @@ impl Func {
         }
     }
 
-    pub const ALL: [Func; 11] = [
+    pub const ALL: [Func; 12] = [
         Func::Sqrt,
         Func::Sin,
         Func::Cos,
         Func::Exp,
         Func::Ln,
         Func::Abs,
+        Func::Acos,
         Func::Atan,
         Func::Atan2,
         Func::Powf,

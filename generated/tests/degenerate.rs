@@ -179,7 +179,9 @@ fn lambda_outside_the_unit_interval_extrapolates_on_the_arc() {
         let got = s::slerp(q1, q2, lambda);
         let want = s::from_axis_angle([0.0, 0.0, 1.0], angle);
         assert!(close(&got, &want, 8.0 * f64::EPSILON), "{lambda}: {got:?}");
-        assert_eq!(s::slerp_shortest(q1, q2, lambda), got);
+        // slerp_shortest takes the weight form: the same point, to rounding.
+        let shortest = s::slerp_shortest(q1, q2, lambda);
+        assert!(close(&shortest, &want, 8.0 * f64::EPSILON), "{lambda}: {shortest:?}");
     }
 }
 

@@ -169,10 +169,7 @@ fn the_checks_catch_the_tables_literal_formulas() {
     assert!(failed("pow", "pow(q, 0) = identity()"));
     assert!(failed("pow", "pow(q, 1) = q"));
     // The slerp as written is 0/0 at q2 = q1.
-    assert!(failed(
-        "slerp_shortest",
-        "slerp and slerp_shortest are finite"
-    ));
+    assert!(failed("slerp", "slerp is finite for q2 = ±q1"));
     assert!(failed("slerp", "slerp(q1, q2, 1) = q2"));
     // The functions left as generated still pass.
     for c in checks
