@@ -930,6 +930,12 @@ fn pow_add<A: Api>(&(q, a, b): &(Q, f64, f64)) -> Option<Compared> {
 /// 2.5u, the division and the product) and direction to u. exp: exp(s') multiplies by
 /// 1 + (scalar error) + 2u; |v'| to 2.5u, i.e. the angle to 2.5πu; cos to 2u, the vector part
 /// sin/n·v to 5u. Total, relative to |q|: (16.25 + 9π + 2|ln|q||) u.
+///
+/// That is log's scaled path. Its fast path (|v|² and |q|² inside the safe range) takes
+/// ½ ln fl(s² + |v|²): the sum of four squares to γ(4), halved by the ½, so 2u + 2u|ln|q||
+/// (3u less); the angle from atan ([`slerp_angle_error`], 6.5u instead of atan2's 2πu: 0.22u
+/// more); the vector part Â/n̂·v with n̂ to 2.5u, the division and the product: 4.5u·A as above.
+/// It stays inside the same tolerance.
 fn exp_of_log<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let out = A::exp(A::log(q));
     let nq = norm(&q);
