@@ -775,7 +775,8 @@ impl Doc<'_> {
              quaternion is a column in the layout's order, {} in `sv` and {} in `vs`. {} is the \
              Hamilton product (`mul`), {} the conjugate, {} the inverse, {} the cross-product \
              matrix (`skew`), {} the transpose, {} a norm, {} an absolute value; {} says that \
-             `x` is finite (`is_finite`), {} is the scalar type's machine epsilon (`eps()`). {} \
+             `x` is finite (`is_finite`), {} is the scalar type's machine epsilon (`eps()`) and {} \
+             its smallest positive normal number (`min_positive()`). {} \
              and {} are the scalar and vector parts of a quaternion `a` (of `q`: `s` and **v**), \
              {} and {} those of an expression. {} is the identity matrix where the spec adds a \
              scalar 1 to a matrix, {} a zero vector, {} the spec's `q_dot`. Trailing digits of a \
@@ -796,6 +797,7 @@ impl Doc<'_> {
             t("\\lvert x \\rvert"),
             t("x \\in \\mathbb{R}"),
             t("\\varepsilon"),
+            t("x_{\\min}"),
             t("s_a"),
             t("\\mathbf{v}_a"),
             t("(x)_s"),

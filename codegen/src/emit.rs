@@ -491,7 +491,7 @@ impl Emitter<'_> {
     /// Whether a node depends on no input: the compiler folds it, so it costs no operation.
     fn is_constant(&self, id: Id) -> bool {
         match self.g.node(id) {
-            Node::Const(_) | Node::Eps | Node::BoolConst(_) => true,
+            Node::Const(_) | Node::TypeConst(_) | Node::BoolConst(_) => true,
             Node::Input { .. } | Node::Branch { .. } | Node::Proj(..) => false,
             n => n.eager_operands().iter().all(|o| self.is_constant(*o)),
         }
@@ -517,7 +517,10 @@ impl Emitter<'_> {
         let ty = self.scalar.ident();
         match node {
             Node::Const(r) => self.literal(r),
-            Node::Eps => (quote! { #ty::EPSILON }, ATOM),
+            Node::TypeConst(c) => {
+                let name = format_ident!("{}", c.rust_const());
+                (quote! { #ty::#name }, ATOM)
+            }
             Node::BoolConst(b) => (quote! { #b }, ATOM),
             Node::Input { param, index } => match self.inputs.get(&(param, index)) {
                 Some(n) => (quote! { #n }, ATOM),

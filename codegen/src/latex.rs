@@ -28,7 +28,9 @@
 use std::collections::BTreeMap;
 
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{Builtin, CmpOp, Field, Func, LetPat, Spec, TExpr, TKind, Type};
+use quatspec_core::model::{
+    Builtin, CmpOp, Field, Func, LetPat, Spec, TExpr, TKind, Type, TypeConst,
+};
 use quatspec_core::rational::Rational;
 
 // Precedence levels of rendered expressions, loosest first.
@@ -710,7 +712,8 @@ impl<'a> EntryRenderer<'a> {
             Builtin::IsFinite => {
                 R::new(format!("{} \\in \\mathbb{{R}}", at(one(), SUM, true)), REL)
             }
-            Builtin::Eps => R::atom("\\varepsilon".into()),
+            Builtin::TypeConst(TypeConst::Eps) => R::atom("\\varepsilon".into()),
+            Builtin::TypeConst(TypeConst::MinPositive) => R::atom("x_{\\min}".into()),
         }
     }
 

@@ -22,7 +22,7 @@ fn value(g: &Graph, id: Id, inputs: &[Vec<f64>], cache: &mut Vec<Option<f64>>) -
     let b = |x: bool| if x { 1.0 } else { 0.0 };
     let out = match g.node(id) {
         Node::Const(r) => r.to_f64(),
-        Node::Eps => f64::EPSILON,
+        Node::TypeConst(c) => c.f64_value(),
         Node::BoolConst(x) => b(*x),
         Node::Input { param, index } => inputs
             .get(*param as usize)

@@ -442,7 +442,7 @@ impl Expander<'_> {
                 other => other.clone(),
             },
             (Builtin::IsFinite, [a]) => Value::B(self.g.is_finite(a.scalar())),
-            (Builtin::Eps, _) => Value::S(self.g.eps()),
+            (Builtin::TypeConst(c), _) => Value::S(self.g.type_const(c)),
             (_, _) => Value::S(self.g.int(0)),
         }
     }

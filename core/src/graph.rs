@@ -8,7 +8,7 @@
 
 use std::collections::HashMap;
 
-use crate::model::{CmpOp, Func};
+use crate::model::{CmpOp, Func, TypeConst};
 use crate::rational::Rational;
 
 /// A node id, an index into [`Graph::nodes`].
@@ -19,8 +19,8 @@ pub struct Id(pub u32);
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Node {
     Const(Rational),
-    /// The machine epsilon of the scalar type.
-    Eps,
+    /// A constant of the scalar type (machine epsilon, smallest normal).
+    TypeConst(TypeConst),
     BoolConst(bool),
     /// Storage index `index` of parameter `param` (row-major for matrices).
     Input {
@@ -51,7 +51,7 @@ impl Node {
     /// The operands of the node that are evaluated whenever it is (a branch's bodies are not).
     pub fn eager_operands(&self) -> Vec<Id> {
         match self {
-            Node::Const(_) | Node::Eps | Node::BoolConst(_) | Node::Input { .. } => vec![],
+            Node::Const(_) | Node::TypeConst(_) | Node::BoolConst(_) | Node::Input { .. } => vec![],
             Node::Neg(a) | Node::Not(a) | Node::IsFinite(a) | Node::Proj(a, _) => vec![*a],
             Node::Add(a, b)
             | Node::Sub(a, b)
@@ -81,7 +81,7 @@ impl Node {
     pub fn is_leaf(&self) -> bool {
         matches!(
             self,
-            Node::Const(_) | Node::Eps | Node::BoolConst(_) | Node::Input { .. }
+            Node::Const(_) | Node::TypeConst(_) | Node::BoolConst(_) | Node::Input { .. }
         )
     }
 }
@@ -141,8 +141,8 @@ impl Graph {
         self.constant(Rational::int(n))
     }
 
-    pub fn eps(&mut self) -> Id {
-        self.intern(Node::Eps)
+    pub fn type_const(&mut self, c: TypeConst) -> Id {
+        self.intern(Node::TypeConst(c))
     }
 
     pub fn bool_const(&mut self, b: bool) -> Id {

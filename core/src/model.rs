@@ -244,6 +244,44 @@ impl Func {
     ];
 }
 
+/// Constants of the scalar type, written as calls without arguments: their value depends on
+/// the type the code is generated for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum TypeConst {
+    /// `eps()`: the machine epsilon (`f64::EPSILON`, `f32::EPSILON`).
+    Eps,
+    /// `min_positive()`: the smallest positive normal number (`f64::MIN_POSITIVE`, ...).
+    MinPositive,
+}
+
+impl TypeConst {
+    /// The name in the spec language (called with no arguments).
+    pub fn name(self) -> &'static str {
+        match self {
+            TypeConst::Eps => "eps",
+            TypeConst::MinPositive => "min_positive",
+        }
+    }
+
+    /// The associated constant of `f32` and `f64` it stands for.
+    pub fn rust_const(self) -> &'static str {
+        match self {
+            TypeConst::Eps => "EPSILON",
+            TypeConst::MinPositive => "MIN_POSITIVE",
+        }
+    }
+
+    /// Its value for `f64`, the type of the spec's numeric evaluation.
+    pub fn f64_value(self) -> f64 {
+        match self {
+            TypeConst::Eps => f64::EPSILON,
+            TypeConst::MinPositive => f64::MIN_POSITIVE,
+        }
+    }
+
+    pub const ALL: [TypeConst; 2] = [TypeConst::Eps, TypeConst::MinPositive];
+}
+
 /// Built-in functions on vectors, quaternions and matrices.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Builtin {
@@ -261,8 +299,8 @@ pub enum Builtin {
     Transpose,
     /// `is_finite(Scalar)`.
     IsFinite,
-    /// `eps()`: the machine epsilon of the scalar type.
-    Eps,
+    /// `eps()`, `min_positive()`: a constant of the scalar type.
+    TypeConst(TypeConst),
 }
 
 /// A field selected from a value.

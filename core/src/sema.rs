@@ -1415,6 +1415,7 @@ const BUILTIN_SIGNATURES: &[(&str, &str)] = &[
     ("transpose", "(Vec3), (Row3), (Mat3) or (Mat4)"),
     ("is_finite", "(Scalar)"),
     ("eps", "()"),
+    ("min_positive", "()"),
 ];
 
 /// Resolves a built-in function by name and argument types.
@@ -1434,7 +1435,8 @@ fn builtin(name: &str, tys: &[Type]) -> Option<(Builtin, Type)> {
         ("transpose", [Mat3]) => (Builtin::Transpose, Mat3),
         ("transpose", [Mat4]) => (Builtin::Transpose, Mat4),
         ("is_finite", [Scalar]) => (Builtin::IsFinite, Bool),
-        ("eps", []) => (Builtin::Eps, Scalar),
+        ("eps", []) => (Builtin::TypeConst(TypeConst::Eps), Scalar),
+        ("min_positive", []) => (Builtin::TypeConst(TypeConst::MinPositive), Scalar),
         _ => return None,
     })
 }

@@ -52,6 +52,23 @@ fn non_finite_quaternions() {
     }
 }
 
+/// 2^e exactly, subnormal ones included (`powi` overflows on the way to 2^-1070).
+fn pow2(e: i32) -> f64 {
+    if e >= -1022 {
+        f64::from_bits(((e + 1023) as u64) << 52)
+    } else {
+        f64::from_bits(1u64 << (e + 1074))
+    }
+}
+
+fn pow2_32(e: i32) -> f32 {
+    if e >= -126 {
+        f32::from_bits(((e + 127) as u32) << 23)
+    } else {
+        f32::from_bits(1u32 << (e + 149))
+    }
+}
+
 #[test]
 fn tiny_and_huge_quaternions_normalize_accurately() {
     for scale in [1e-300, 1e-200, 1e-160, 1e160, 1e200, 1e300] {
@@ -76,6 +93,29 @@ fn tiny_and_huge_quaternions_normalize_accurately() {
     let q = [3e-30f32, 4e-30, 0.0, 12e-30];
     let n = s32::normalize(q);
     assert!((n[3] - 12.0 / 13.0).abs() <= 4.0 * f32::EPSILON, "{n:?}");
+    // Subnormal components and components near the largest finite number, exactly
+    // (3, 4, 0, 12) times a power of two, so the input has all its bits: the scaled path must
+    // give the same unit quaternion.
+    let want = [3.0 / 13.0, 4.0 / 13.0, 0.0, 12.0 / 13.0];
+    for e in [-1070, -1060, -1030, -1000, -600, 900, 1015, 1019] {
+        let k = pow2(e);
+        let q = [3.0 * k, 4.0 * k, 0.0, 12.0 * k];
+        let n = s::normalize(q);
+        assert!(close(&n, &want, 4.0 * f64::EPSILON), "2^{e}: {n:?}");
+        assert_eq!(s::try_normalize(q), Some(n));
+    }
+    for e in [-145, -135, -127, -100, -70, 60, 110, 123] {
+        let k = pow2_32(e);
+        let q = [3.0 * k, 4.0 * k, 0.0, 12.0 * k];
+        let n = s32::normalize(q);
+        let want32 = want.map(|x| x as f32);
+        assert!(
+            n.iter()
+                .zip(&want32)
+                .all(|(a, b)| (a - b).abs() <= 4.0 * f32::EPSILON),
+            "2^{e}: {n:?}"
+        );
+    }
 }
 
 #[test]
@@ -181,7 +221,10 @@ fn lambda_outside_the_unit_interval_extrapolates_on_the_arc() {
         assert!(close(&got, &want, 8.0 * f64::EPSILON), "{lambda}: {got:?}");
         // slerp_shortest takes the weight form: the same point, to rounding.
         let shortest = s::slerp_shortest(q1, q2, lambda);
-        assert!(close(&shortest, &want, 8.0 * f64::EPSILON), "{lambda}: {shortest:?}");
+        assert!(
+            close(&shortest, &want, 8.0 * f64::EPSILON),
+            "{lambda}: {shortest:?}"
+        );
     }
 }
 

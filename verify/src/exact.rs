@@ -293,7 +293,7 @@ impl Converter<'_> {
             Node::Input { param, index } => {
                 Frac::poly(Poly::var(input_var(param as usize, index as usize)))
             }
-            Node::Eps => Frac::poly(Poly::var(ATOM_BASE + id.0)),
+            Node::TypeConst(_) => Frac::poly(Poly::var(ATOM_BASE + id.0)),
             Node::Neg(a) => {
                 let x = self.frac(a)?;
                 Frac {
