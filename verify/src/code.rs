@@ -701,15 +701,15 @@ fn angular_velocity_scalar_zero<A: Api>(&(q, omega): &(Q, V)) -> Option<Compared
     Some(Compared::new(err, tol, &[s], &[0.0]))
 }
 
-/// The bound on ||r| - 1| for the rotation factor r = (cos x, (h/2) sinc(x) ω) that step and
-/// integrate build, x = ½ h |ω|.
+/// The bound on ||r| - 1| for the rotation factor r = (cos x, (h/2) sinc(x) ω) that integrate
+/// builds, x = ½ h |ω|.
 ///
 /// x is computed as 0.5·sqrt(Σω²)·h: relative error ρ ≤ γ(3)/2 + 2u = 3.5u. cos x to 2u; the
-/// vector part ω h/2 · sin(x̂)/x̂ to σ ≤ 2u (sin) + u (division) + 2u (products), and its norm
-/// is X/x̂ · sin x̂ (1 + σ) with X/x̂ = 1/(1 + ρ); so |r|² = cos² x̂ (1 + 2u)² + sin² x̂ (1 + σ)²
-/// / (1 + ρ)² is within 2·8.5u of 1 (whatever the size of x, since the same x̂ is used in both
-/// parts). sinc is (sin x̂ + z)/(x̂ + z) with z = 1 only at x̂ = 0, where it is 1 exactly;
-/// elsewhere z = 0 and it is sin(x̂)/x̂, the bound above.
+/// vector part sin(x̂)·((h/2)ω/x̂) (the spec's `sinc_times`) to σ ≤ 2u (sin) + u (division) +
+/// 2u (the products by h/2 and by sin), and its norm is X/x̂ · sin x̂ (1 + σ) with X/x̂ =
+/// 1/(1 + ρ); so |r|² = cos² x̂ (1 + 2u)² + sin² x̂ (1 + σ)² / (1 + ρ)² is within 2·8.5u of 1
+/// (whatever the size of x, since the same x̂ is used in both parts). At x̂ = 0 the vector part
+/// is 0 exactly (sin 0 times (h/2)ω/1), and so is (h/2)ω there (up to underflow).
 fn rotation_factor_deviation(eps: f64) -> f64 {
     8.5 * eps / 2.0
 }
@@ -719,28 +719,33 @@ fn half_angle_relative_error(eps: f64) -> f64 {
     3.5 * eps / 2.0
 }
 
-/// step computes the factor r̃ = (1 - t₈, k), k = (h/2) sinc(x) ω the same as integrate's and
-/// t₈ = 1 - cos x without cancellation: |k|²/(1 + cos x) where cos x > 0, else 1 - cos x; and
-/// then q + (r̃ - 1) ⊗ q.
+/// step computes the factor r̃ = (1 - â, v̂) from one sincos of the quarter angle ŷ = fl(¼|ω|h)
+/// = x̂/2 (exactly half of integrate's x̂: the same rounding, scaled by a power of two):
+/// â = 2 sin²ŷ = 1 - cos x̂ without cancellation and v̂ = cos ŷ · sin ŷ · ((h/2)ω/ŷ) =
+/// ẑ sin x̂ · x/x̂; and then q + (r̃ - 1) ⊗ q, never forming 1 - â.
 ///
-/// Its deviation from a unit factor: with K = |k|² (of the stored components) and
-/// ĉ = cos x̂ (2u), K = sin² x̂ (1 + 17u) (each component is sin x̂ (1 + 8.5u), see
-/// [`rotation_factor_deviation`]) and 1 - ĉ² = sin² x̂ - 4u cos² x̂, so τ = K/(1 + ĉ) is within
-/// 17u/(1 + ĉ) ≤ 17u of 1 - ĉ, and t₈ = τ(1 + θ) with θ ≤ γ(3) + 2u = 5u. Then
-/// |r̃|² - 1 = t₈² - 2t₈ + K = τ[(τ - 1 + ĉ) + θ(2τ - 2)] ≤ 27u τ, with τ ≤ min(1, |r̃ - 1|²);
-/// in the other branch t₈ = (1 - ĉ)(1 + u) and |r̃|² - 1 ≤ 17u + 4u. So
-/// ||r̃| - 1| ≤ 13.5u min(1, m²), m a bound on |r̃ - 1| ([`step_delta_bound`]).
+/// Its deviation from a unit factor: with A = 1 - cos x̂, â = A(1 + δa), |δa| ≤ 5u (sin's 2u
+/// twice and the product), and K = |v̂|² = sin²x̂ (1 + δK), |δK| ≤ 2(8u + ρ) = 23u (v̂'s
+/// components: the product (h/2)ω, the quotient, the products by sin and cos, sin's and cos's
+/// 2u each: 8u; and x/x̂ = 1/(1 + ρ), ρ = 3.5u). Since (1 - A)² + sin²x̂ = 1 exactly,
+/// |r̃|² - 1 = â² - 2â + K = -2A cos x̂ δa + sin²x̂ δK to first order, and sin²x̂ = A(2 - A) ≤ 2A:
+/// ||r̃|² - 1| ≤ 56u A, so ||r̃| - 1| ≤ 28u A = 14u |r(x̂) - 1|² (|r - 1|² = 2A): at most
+/// 14u m², m a bound on |r̃ - 1| ([`step_delta_bound`]), which is at most 56u (A ≤ 2).
 fn step_factor_deviation(m: f64, eps: f64) -> f64 {
-    13.5 * eps / 2.0 * (m * m).min(1.0)
+    14.0 * eps / 2.0 * (m * m).min(4.0)
 }
 
 /// A bound on |r̃ - 1| for step's factor at x = ½ h|ω| (exact): |r(x̂) - 1| = 2|sin(x̂/2)| ≤
-/// 2|sin(x/2)| + ρx with the half angle's error ρ = 3.5u, at most 2; and |r̃ - r(x̂)| ≤ 26u
-/// (the scalar part: 17u + 5u for t₈, 2u for ĉ; the vector part 8.5u).
+/// 2|sin(x/2)| + ρx with the half angle's error ρ = 3.5u, at most 2; and |r̃ - r(x̂)| ≤ 16u
+/// (the scalar part A δa ≤ 10u, the vector part sin x̂ (8u + ρ) ≤ 11.5u: √(10² + 11.5²) < 16).
 fn step_delta_bound(x: f64, eps: f64) -> f64 {
     let u = eps / 2.0;
-    (2.0 * (x / 2.0).sin().abs() + half_angle_relative_error(eps) * x).min(2.0) + 26.0 * u
+    (2.0 * (x / 2.0).sin().abs() + half_angle_relative_error(eps) * x).min(2.0)
+        + STEP_FACTOR_ERROR * u
 }
+
+/// |r̃ - r(x̂)| for step's factor, in units of u ([`step_delta_bound`]).
+const STEP_FACTOR_ERROR: f64 = 16.0;
 
 /// The rounding of step's last stage, relative to |q|: each component of (r̃ - 1) ⊗ q is a sum
 /// of 4 products over a permutation with ≤ 3 roundings per term (γ(3) |r̃ - 1||q|, 2γ(3) m |q|
@@ -749,7 +754,7 @@ fn step_rounding(m: f64, eps: f64) -> f64 {
     2.0 * gamma(3.0, eps) * m + eps / 2.0 * (1.0 + step_factor_deviation(m, eps))
 }
 
-/// |step(q, ω, h)| = |q| (q any nonzero quaternion): ||r̃| - 1| ≤ 13.5u min(1, m²) and the last
+/// |step(q, ω, h)| = |q| (q any nonzero quaternion): ||r̃| - 1| ≤ 14u m² and the last
 /// stage's rounding 2γ(3) m + u(1 + ...) ([`step_factor_deviation`], [`step_rounding`]).
 fn step_norm<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compared> {
     let out = A::step(q, omega, h);
@@ -773,12 +778,14 @@ fn integrate_norm<A: Api>(&(q, omega, t): &(Q, V, f64)) -> Option<Compared> {
 
 /// step(q, ω, h) = integrate(q, ω, h).
 ///
-/// Both compute k = (h/2) sinc(x) ω and ĉ = cos x with the same operations on the same values
-/// (the generated code shows the same expressions). integrate applies (ĉ, k), step (1 - t₈, k)
-/// with |1 - t₈ - ĉ| ≤ 17u + 5u = 22u (see [`step_factor_deviation`]): that moves a component
-/// by ≤ 22u|q|. Rounding per component: integrate's 4-term sums ≤ γ(4)|r||q|; step's last
-/// stage ≤ γ(3) m |q| + u|q| (m from [`step_delta_bound`]). Measured componentwise relative to
-/// |q|.
+/// Both represent the same angle: step's quarter angle ŷ is exactly half of integrate's x̂
+/// (the same length of ω, scaled by ¼ and ½). integrate applies (ĉ, k) with ĉ = cos x̂ to 2u
+/// and k = ẑ sin x̂ · x/x̂ to 5u ([`rotation_factor_deviation`]), step (1 - â, v̂) with
+/// â = (1 - cos x̂)(1 + 5u) and v̂ = ẑ sin x̂ · x/x̂ to 8u ([`step_factor_deviation`]): the
+/// scalar parts differ by ≤ 5u·2 + 2u = 12u, the vector parts by ≤ 13u, so the factors by
+/// ≤ √(12² + 13²)u < 18u, which moves a component by ≤ 18u|q|. Rounding per component:
+/// integrate's 4-term sums ≤ γ(4)|r||q|; step's last stage ≤ γ(3) m |q| + u|q| (m from
+/// [`step_delta_bound`]). Measured componentwise relative to |q|.
 fn step_equals_integrate<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compared> {
     let a = A::step(q, omega, h);
     let b = A::integrate(q, omega, h);
@@ -786,7 +793,7 @@ fn step_equals_integrate<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compare
     let eps = A::EPS;
     let u = eps / 2.0;
     let m = step_delta_bound(0.5 * h.abs() * norm(&omega), eps);
-    let tol = 22.0 * u
+    let tol = 18.0 * u
         + gamma(4.0, eps) * (1.0 + rotation_factor_deviation(eps))
         + gamma(3.0, eps) * m
         + u * (1.0 + step_factor_deviation(m, eps));
@@ -800,7 +807,8 @@ fn step_equals_integrate<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compare
 /// - truncation of the central difference with half-width hh: hh² |q'''|/6 = hh² w³/6;
 /// - evaluation error of f at τ, E(τ): the factor r is off by ρ x in angle (ρ = 3.5u,
 ///   x = w|τ|) and by a constant: for integrate R = 8.5u in norm and direction, and the
-///   product adds 2γ(4)(1 + R); for step 26u, and the last stage adds step_rounding(2 + 26u);
+///   product adds 2γ(4)(1 + R); for step 16u ([`step_delta_bound`]), and the last stage adds
+///   step_rounding(2 + 16u);
 /// - the difference quotient turns the two evaluation errors into (E(τ₊) + E(τ₋))/(2 hh);
 ///   τ± are the T values nearest t ± h and the quotient divides by their actual difference;
 /// - the derivative side: derivative is w-Lipschitz (|½(0, ω) ⊗ Δq| = w|Δq|), so the error
@@ -822,7 +830,7 @@ fn finite_difference<A: Api>(
     let r = rotation_factor_deviation(eps);
     let rho = half_angle_relative_error(eps);
     let constant = if is_step {
-        26.0 * u + step_rounding(2.0 + 26.0 * u, eps)
+        STEP_FACTOR_ERROR * u + step_rounding(2.0 + STEP_FACTOR_ERROR * u, eps)
     } else {
         r + 2.0 * gamma(4.0, eps) * (1.0 + r)
     };
@@ -1959,8 +1967,8 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         Def {
             row: 12,
             name: "step",
-            claim: "|step(q, ω, h)| = |q|, ω h from 0 to 1e9; tol 13.5u·min(1, m²) + 2γ(3)m + u, \
-                    m = min(2, 2|sin(x/2)| + 3.5u·x) + 26u, x = h|ω|/2"
+            claim: "|step(q, ω, h)| = |q|, ω h from 0 to 1e9; tol 14u·m² + 2γ(3)m + u, \
+                    m = min(2, 2|sin(x/2)| + 3.5u·x) + 16u, x = h|ω|/2"
                 .into(),
             params: &["q", "omega", "h"],
             hard: hard.clone(),
@@ -1989,7 +1997,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
             row: 12,
             name: "step",
             claim: "step(q, ω, h) = integrate(q, ω, h), componentwise relative to |q|; \
-                    tol 22u + γ(4) + γ(3)m + u"
+                    tol 18u + γ(4) + γ(3)m + u"
                 .into(),
             params: &["q", "omega", "h"],
             hard,
@@ -2022,7 +2030,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
             name: "step",
             claim: "central difference of step(q, ω, ·) at h = derivative(step(q, ω, h), ω), \
                     the same step size and tolerance as for integrate, with \
-                    E = 26u + 2γ(3)(2 + 26u) + u + 3.5u·w|h|"
+                    E = 16u + 2γ(3)(2 + 16u) + u + 3.5u·w|h|"
                 .into(),
             params: &["q", "omega", "h"],
             hard,
