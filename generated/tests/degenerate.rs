@@ -257,7 +257,7 @@ fn a_million_steps_keep_the_norm() {
     }
     let drift = (s::norm(q) - 1.0).abs();
     assert!(drift <= 1e-12, "f64 norm drifted by {drift:e}");
-    // f32 achieves 1e-6 or so over a million steps (measured and written in the README); the
+    // f32 achieves 1e-5 or so over a million steps (measured and written in the README); the
     // bound below is its rounding random walk, sqrt(1e6) steps of about ε, times a margin of 10.
     let drift32 = (s32::norm(q32) - 1.0).abs();
     println!("norm drift after 1e6 steps: f64 {drift:e}, f32 {drift32:e}");

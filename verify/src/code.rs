@@ -765,8 +765,10 @@ fn step_norm<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compared> {
     Some(Compared::new(err, tol, &[norm(&out)], &[nq]))
 }
 
-/// |integrate(q0, ω, t)| = |q0|: integrate applies cos x + (t/2) sinc(x) Ω(ω), a matrix
-/// whose rows are the Hamilton product by the same r as step, as 4-term sums: the same bound.
+/// |integrate(q0, ω, t)| = |q0|: integrate is the Hamilton product r ⊗ q0 with
+/// r = (cos x, (t/2) sinc(x) ω), the matrix cos x + (t/2) sinc(x) Ω(ω) applied as the spec's
+/// `mul`: each component a sum of 4 products with ≤ 3 roundings per term, within the γ(4) of
+/// [`mul_norm`].
 fn integrate_norm<A: Api>(&(q, omega, t): &(Q, V, f64)) -> Option<Compared> {
     let out = A::integrate(q, omega, t);
     let nq = norm(&q);
@@ -784,7 +786,7 @@ fn integrate_norm<A: Api>(&(q, omega, t): &(Q, V, f64)) -> Option<Compared> {
 /// â = (1 - cos x̂)(1 + 5u) and v̂ = ẑ sin x̂ · x/x̂ to 8u ([`step_factor_deviation`]): the
 /// scalar parts differ by ≤ 5u·2 + 2u = 12u, the vector parts by ≤ 13u, so the factors by
 /// ≤ √(12² + 13²)u < 18u, which moves a component by ≤ 18u|q|. Rounding per component:
-/// integrate's 4-term sums ≤ γ(4)|r||q|; step's last stage ≤ γ(3) m |q| + u|q| (m from
+/// integrate's products (as `mul`) ≤ γ(4)|r||q|; step's last stage ≤ γ(3) m |q| + u|q| (m from
 /// [`step_delta_bound`]). Measured componentwise relative to |q|.
 fn step_equals_integrate<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compared> {
     let a = A::step(q, omega, h);
