@@ -137,6 +137,7 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         names: HashMap::new(),
         inputs: HashMap::new(),
         counter: 0,
+        cold_count: 0,
         funcs: BTreeSet::new(),
     };
     let head = em.destructure(outputs, params, layout);
@@ -164,7 +165,20 @@ struct Emitter<'g> {
     names: HashMap<Id, Ident>,
     inputs: HashMap<(u16, u16), Ident>,
     counter: usize,
+    /// Cold arms emitted as functions so far (their names: `cold0`, `cold1`, ..).
+    cold_count: usize,
     funcs: BTreeSet<Func>,
+}
+
+/// Calls `f` on every identifier in `ts`, groups included.
+fn collect_idents(ts: &TokenStream, f: &mut impl FnMut(&Ident)) {
+    for t in ts.clone() {
+        match t {
+            proc_macro2::TokenTree::Ident(i) => f(&i),
+            proc_macro2::TokenTree::Group(g) => collect_idents(&g.stream(), f),
+            _ => {}
+        }
+    }
 }
 
 fn ident(s: &str) -> Ident {
@@ -357,13 +371,18 @@ impl Emitter<'_> {
             let node = self.g.node(id).clone();
             match node {
                 Node::Proj(..) => {}
-                Node::Branch { cond, then, els } => {
+                Node::Branch {
+                    cond,
+                    then,
+                    els,
+                    cold,
+                } => {
                     let (c, _) = self.render(cond, &mut ops);
                     let saved = self.names.clone();
                     let (ts, te, to) = self.region(&then);
                     self.names = saved.clone();
                     let (es, ee, eo) = self.region(&els);
-                    self.names = saved;
+                    self.names = saved.clone();
                     ops = ops.plus(to.costlier(eo));
                     let names: Vec<Option<Ident>> = (0..then.len())
                         .map(|i| {
@@ -395,7 +414,18 @@ impl Emitter<'_> {
                     };
                     let (ts, tv) = tail(ts, &te);
                     let (es, ev) = tail(es, &ee);
-                    let rhs = quote! { if #c { #(#ts)* #tv } else { #(#es)* #ev } };
+                    let then_code = if cold {
+                        let (item, call) = self.outline(&then, quote! { #(#ts)* #tv }, &saved);
+                        stmts.push(Stmt {
+                            tokens: item,
+                            names: Vec::new(),
+                            rhs: TokenStream::new(),
+                        });
+                        call
+                    } else {
+                        quote! { #(#ts)* #tv }
+                    };
+                    let rhs = quote! { if #c { #then_code } else { #(#es)* #ev } };
                     stmts.push(Stmt {
                         tokens: quote! { let #pat = #rhs; },
                         names,
@@ -418,6 +448,89 @@ impl Emitter<'_> {
         }
         let exprs = roots.iter().map(|&r| self.render(r, &mut ops).0).collect();
         (stmts, exprs, ops)
+    }
+
+    /// The cold arm `body` (computing `outputs`) as a function of its own, `#[cold]` and never
+    /// inlined, and its call: the compiler then keeps the arm out of the hot path, and a loop
+    /// over the enclosing function is not vectorized with both arms computed for every element
+    /// (which cost normalize's 1,000,000-element loop twice the time of the plain calls). Its
+    /// parameters are the names bound before the branch that the arm reads, in name order.
+    fn outline(
+        &mut self,
+        outputs: &[Id],
+        body: TokenStream,
+        outer: &HashMap<Id, Ident>,
+    ) -> (TokenStream, TokenStream) {
+        let float = self.scalar.ident();
+        let mut known: HashMap<String, TokenStream> = HashMap::new();
+        for (id, name) in outer {
+            let ty = if self.is_bool(*id) {
+                quote! { bool }
+            } else {
+                quote! { #float }
+            };
+            known.insert(name.to_string(), ty);
+        }
+        for name in self.inputs.values() {
+            known.insert(name.to_string(), quote! { #float });
+        }
+        let mut used: BTreeSet<String> = BTreeSet::new();
+        collect_idents(&body, &mut |i| {
+            let n = i.to_string();
+            if known.contains_key(&n) {
+                used.insert(n);
+            }
+        });
+        let params: Vec<TokenStream> = used
+            .iter()
+            .map(|n| {
+                let (i, t) = (ident(n), &known[n]);
+                quote! { #i: #t }
+            })
+            .collect();
+        let args: Vec<Ident> = used.iter().map(|n| ident(n)).collect();
+        let types: Vec<TokenStream> = outputs
+            .iter()
+            .map(|o| {
+                if self.is_bool(*o) {
+                    quote! { bool }
+                } else {
+                    quote! { #float }
+                }
+            })
+            .collect();
+        let ret = if types.len() == 1 {
+            types[0].clone()
+        } else {
+            quote! { (#(#types),*) }
+        };
+        let name = format_ident!("cold{}", self.cold_count);
+        self.cold_count += 1;
+        let item = quote! {
+            #[cold]
+            #[inline(never)]
+            #[allow(clippy::too_many_arguments)]
+            fn #name(#(#params),*) -> #ret { #body }
+        };
+        (item, quote! { #name(#(#args),*) })
+    }
+
+    /// Whether a node is a Bool (a comparison, a logical operation, a Bool constant or such a
+    /// branch output) rather than a number.
+    fn is_bool(&self, id: Id) -> bool {
+        match self.g.node(id) {
+            Node::BoolConst(_)
+            | Node::Cmp(..)
+            | Node::And(..)
+            | Node::Or(..)
+            | Node::Not(_)
+            | Node::IsFinite(_) => true,
+            Node::Proj(b, i) => match self.g.node(*b) {
+                Node::Branch { then, .. } => self.is_bool(then[*i as usize]),
+                _ => false,
+            },
+            _ => false,
+        }
     }
 
     /// The nodes computed whenever `roots` are: reachable through eager operands, not bound

@@ -709,6 +709,8 @@ impl<'a> EntryRenderer<'a> {
             Builtin::Skew => R::atom(format!("[{} \\times]", at(one(), PROD, true))),
             Builtin::Norm => R::atom(format!("\\lVert {} \\rVert", rs[0].s)),
             Builtin::Transpose => self.postfix(one(), "\\top"),
+            // A hint for the generated code, not mathematics: the condition itself.
+            Builtin::Unlikely => rs[0].clone(),
             Builtin::IsFinite => {
                 R::new(format!("{} \\in \\mathbb{{R}}", at(one(), SUM, true)), REL)
             }

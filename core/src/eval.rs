@@ -61,7 +61,10 @@ fn value(g: &Graph, id: Id, inputs: &[Vec<f64>], cache: &mut Vec<Option<f64>>) -
         Node::IsFinite(a) => b(v(*a, cache).is_finite()),
         Node::Branch { .. } => f64::NAN,
         Node::Proj(br, i) => {
-            let Node::Branch { cond, then, els } = g.node(*br) else {
+            let Node::Branch {
+                cond, then, els, ..
+            } = g.node(*br)
+            else {
                 return f64::NAN;
             };
             let pick = if v(*cond, cache) != 0.0 { then } else { els };

@@ -341,6 +341,8 @@ impl Expander<'_> {
                 ])
             }
             TKind::If(c, t, f) => {
+                // `if unlikely(c)`: the `then` arm is the cold one.
+                let cold = matches!(&c.kind, TKind::Builtin(Builtin::Unlikely, _));
                 let cond = self.eval(env, c).scalar();
                 match self.g.as_bool(cond) {
                     Some(true) => self.eval(env, t),
@@ -348,7 +350,7 @@ impl Expander<'_> {
                     None => {
                         let tv = self.eval(env, t);
                         let fv = self.eval(env, f);
-                        let ids = self.g.branch(cond, tv.flat(), fv.flat());
+                        let ids = self.g.branch_marked(cond, tv.flat(), fv.flat(), cold);
                         tv.with_flat(&ids)
                     }
                 }
@@ -443,6 +445,7 @@ impl Expander<'_> {
             },
             (Builtin::IsFinite, [a]) => Value::B(self.g.is_finite(a.scalar())),
             (Builtin::TypeConst(c), _) => Value::S(self.g.type_const(c)),
+            (Builtin::Unlikely, [a]) => a.clone(),
             (_, _) => Value::S(self.g.int(0)),
         }
     }

@@ -39,10 +39,13 @@ pub enum Node {
     Not(Id),
     IsFinite(Id),
     /// `if cond { then } else { els }` over several outputs; read them with [`Node::Proj`].
+    /// `cold`: the `then` arm is rarely taken (`if unlikely(..)`), so the generated code
+    /// computes it in a function of its own, out of line.
     Branch {
         cond: Id,
         then: Vec<Id>,
         els: Vec<Id>,
+        cold: bool,
     },
     Proj(Id, u16),
 }
@@ -68,7 +71,9 @@ impl Node {
     /// All operands, a branch's bodies included.
     pub fn all_operands(&self) -> Vec<Id> {
         match self {
-            Node::Branch { cond, then, els } => {
+            Node::Branch {
+                cond, then, els, ..
+            } => {
                 let mut v = vec![*cond];
                 v.extend(then);
                 v.extend(els);
@@ -429,6 +434,11 @@ impl Graph {
 
     /// `if cond { then } else { els }`, componentwise; returns one id per output.
     pub fn branch(&mut self, cond: Id, then: Vec<Id>, els: Vec<Id>) -> Vec<Id> {
+        self.branch_marked(cond, then, els, false)
+    }
+
+    /// [`Graph::branch`], with the `then` arm marked cold or not.
+    pub fn branch_marked(&mut self, cond: Id, then: Vec<Id>, els: Vec<Id>, cold: bool) -> Vec<Id> {
         match self.as_bool(cond) {
             Some(true) => return then,
             Some(false) => return els,
@@ -438,7 +448,12 @@ impl Graph {
             return then;
         }
         let n = then.len();
-        let b = self.intern(Node::Branch { cond, then, els });
+        let b = self.intern(Node::Branch {
+            cond,
+            then,
+            els,
+            cold,
+        });
         (0..n)
             .map(|i| self.intern(Node::Proj(b, i as u16)))
             .collect()

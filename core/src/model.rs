@@ -301,6 +301,9 @@ pub enum Builtin {
     IsFinite,
     /// `eps()`, `min_positive()`: a constant of the scalar type.
     TypeConst(TypeConst),
+    /// `unlikely(Bool)`: the condition itself; as the condition of an `if`, it marks the
+    /// `then` arm as rarely taken, and the generated code computes it out of line.
+    Unlikely,
 }
 
 /// A field selected from a value.

@@ -1416,6 +1416,7 @@ const BUILTIN_SIGNATURES: &[(&str, &str)] = &[
     ("is_finite", "(Scalar)"),
     ("eps", "()"),
     ("min_positive", "()"),
+    ("unlikely", "(Bool)"),
 ];
 
 /// Resolves a built-in function by name and argument types.
@@ -1437,6 +1438,7 @@ fn builtin(name: &str, tys: &[Type]) -> Option<(Builtin, Type)> {
         ("is_finite", [Scalar]) => (Builtin::IsFinite, Bool),
         ("eps", []) => (Builtin::TypeConst(TypeConst::Eps), Scalar),
         ("min_positive", []) => (Builtin::TypeConst(TypeConst::MinPositive), Scalar),
+        ("unlikely", [Bool]) => (Builtin::Unlikely, Bool),
         _ => return None,
     })
 }

@@ -455,14 +455,17 @@ fn same_up_to_layout(
                 cond: c1,
                 then: t1,
                 els: e1,
+                cold: k1,
             },
             Node::Branch {
                 cond: c2,
                 then: t2,
                 els: e2,
+                cold: k2,
             },
         ) => {
-            t1.len() == t2.len()
+            k1 == k2
+                && t1.len() == t2.len()
                 && e1.len() == e2.len()
                 && same_up_to_layout(a, *c1, b, *c2, params, memo)
                 && t1

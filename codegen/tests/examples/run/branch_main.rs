@@ -45,4 +45,12 @@ fn main() {
     let want = 1.0 / (core::f64::consts::FRAC_PI_4 as T) / 2.0;
     assert!((sinc(half_pi) - want).abs() <= 4.0 * T::EPSILON, "sinc(π/2)");
     assert!(sinc(T::NAN).is_nan());
+
+    // Both arms of the out-of-line branch, each with the Bool both ways.
+    let q = quat(0.0, 3.0, 0.0, 4.0);
+    assert_eq!(shrink(q, 5.0), quat(0.0, 3.0 / 25.0, 0.0, 4.0 / 25.0));
+    assert_eq!(shrink(q, 1.0), quat(0.0, 3.0 / 5.0, 0.0, 4.0 / 5.0));
+    let p = quat(0.5, 0.0, -0.5, 0.0);
+    assert_eq!(shrink(p, 5.0), quat(-0.5, 0.0, 0.5, 0.0));
+    assert_eq!(shrink(p, 1.0), p);
 }
