@@ -1780,6 +1780,23 @@ fn slerp_inputs<A: Api>() -> Inputs<(Q, Q, f64)> {
     (hard, random)
 }
 
+/// Inputs of the constant-rate checks: pairs with two values of λ in [-2, 3), the hard pairs
+/// with four fixed ones.
+fn rate_inputs<A: Api>(hard: &[(Q, Q)]) -> Inputs<(Q, Q, f64, f64)> {
+    let fixed = pairs(hard, &[(0.0, 1.0), (0.25, 0.75), (-1.0, 2.0), (0.5, -2.0)])
+        .into_iter()
+        .map(|((a, b), (l1, l2))| (a, b, l1, l2))
+        .collect();
+    let random = (
+        unit_pair(),
+        scalar(-2.0, 3.0, vec![0.0, 1.0]),
+        scalar(-2.0, 3.0, vec![0.5, 2.0]),
+    )
+        .prop_map(|((a, b), l1, l2)| (store::<A>(a), store::<A>(b), A::round(l1), A::round(l2)))
+        .boxed();
+    (fixed, random)
+}
+
 /// The checks of one generated module.
 fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
     let salt = |k: u64| module_salt << 32 | k;
@@ -2237,6 +2254,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         opts,
         salt(26),
     ));
+    let (rate_hard, rate_random) = rate_inputs::<A>(&hard);
     out.push(run::<A, _>(
         Def {
             row: 14,
@@ -2246,19 +2264,8 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
                     + Σ(4u + |λi|πu + 2γ(4)) + 2ε₆₄"
                 .into(),
             params: &["q1", "q2", "lambda1", "lambda2"],
-            hard: pairs(&hard, &[(0.0, 1.0), (0.25, 0.75), (-1.0, 2.0), (0.5, -2.0)])
-                .into_iter()
-                .map(|((a, b), (l1, l2))| (a, b, l1, l2))
-                .collect(),
-            random: (
-                unit_pair(),
-                scalar(-2.0, 3.0, vec![0.0, 1.0]),
-                scalar(-2.0, 3.0, vec![0.5, 2.0]),
-            )
-                .prop_map(|((a, b), l1, l2)| {
-                    (store::<A>(a), store::<A>(b), A::round(l1), A::round(l2))
-                })
-                .boxed(),
+            hard: rate_hard.clone(),
+            random: rate_random.clone(),
             eval: slerp_constant_rate::<A>,
         },
         opts,
@@ -2334,19 +2341,8 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
                     |g-1||B₁| + |ε||B₂| + Σ(3u + 2u|W₁| + 7.5u|W₂|) + 2ε₆₄(1 + |λ1-λ2|)"
                 .into(),
             params: &["q1", "q2", "lambda1", "lambda2"],
-            hard: pairs(&hard, &[(0.0, 1.0), (0.25, 0.75), (-1.0, 2.0), (0.5, -2.0)])
-                .into_iter()
-                .map(|((a, b), (l1, l2))| (a, b, l1, l2))
-                .collect(),
-            random: (
-                unit_pair(),
-                scalar(-2.0, 3.0, vec![0.0, 1.0]),
-                scalar(-2.0, 3.0, vec![0.5, 2.0]),
-            )
-                .prop_map(|((a, b), l1, l2)| {
-                    (store::<A>(a), store::<A>(b), A::round(l1), A::round(l2))
-                })
-                .boxed(),
+            hard: rate_hard,
+            random: rate_random,
             eval: slerp_shortest_rate::<A>,
         },
         opts,
