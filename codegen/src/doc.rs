@@ -55,6 +55,9 @@ pub struct AuditFinding {
     pub false_on: String,
     /// `(name, values)` of the inputs, then `left` and `right`.
     pub counterexample: Vec<(String, String)>,
+    /// Where the statement holds, as the audit found by restricting the inputs (empty where
+    /// no restriction of its catalogue made it hold).
+    pub holds_when: String,
 }
 
 /// The audit's JSON report (`quatspec-verify --json FILE`).
@@ -148,6 +151,11 @@ fn finding(f: &json::Value) -> Result<AuditFinding, String> {
             .unwrap_or("")
             .to_string(),
         counterexample,
+        holds_when: f
+            .field("holds_when")
+            .and_then(|x| x.str().ok())
+            .unwrap_or("")
+            .to_string(),
     })
 }
 
@@ -1195,8 +1203,13 @@ impl Doc<'_> {
                 } else {
                     format!(", false on {}", f.false_on)
                 };
+                let holds = if f.holds_when.is_empty() {
+                    String::new()
+                } else {
+                    format!(" It holds where {}.", f.holds_when)
+                };
                 self.line(&format!(
-                    "- `{}` (`{}`, {scalar}{on}): at {}, the left side is `{}` and the right side `{}`.",
+                    "- `{}` (`{}`, {scalar}{on}): at {}, the left side is `{}` and the right side `{}`.{holds}",
                     f.claim,
                     f.layout,
                     inputs.join(", "),

@@ -123,7 +123,7 @@ fn doc_with_an_audit_report_adds_statuses() {
     {{ "row": 8, "layout": "vs", "scalar": "f64", "name": "scalar_from_rotation_matrix_recovers", "claim": "scalar_from_rotation_matrix_recovers equals q.s", "status": "failed", "cases": 10009, "undefined": 0, "max_error": "NaN", "tolerance": 1e-14 }}
   ],
   "findings": [
-    {{ "row": 8, "layout": "vs", "claim": "scalar_from_rotation_matrix_recovers equals q.s", "counterexample": {{ "q": [0e0, 0e0, 0e0, 1e0], "left": ["NaN"], "right": [1e0] }}, "false_on": "4961 of 10009 cases" }}
+    {{ "row": 8, "layout": "vs", "claim": "scalar_from_rotation_matrix_recovers equals q.s", "counterexample": {{ "q": [0e0, 0e0, 0e0, 1e0], "left": ["NaN"], "right": [1e0] }}, "holds_when": "q.s ≥ 0.01 and ‖q.v‖ ≥ 0.01", "false_on": "4961 of 10009 cases" }}
   ] }}
 "#
     );
@@ -143,6 +143,10 @@ fn doc_with_an_audit_report_adds_statuses() {
     assert!(doc.contains("proved (exact)"));
     assert!(doc.contains("**finding** (f64, false on 4961 of 10009 cases)"));
     assert!(doc.contains("`q = [0, 0, 0, 1]`"));
+    assert!(
+        doc.contains("It holds where q.s ≥ 0.01 and ‖q.v‖ ≥ 0.01."),
+        "{doc}"
+    );
     assert!(doc != rendering());
 
     // A report of another spec is refused.
