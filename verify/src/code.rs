@@ -1123,7 +1123,8 @@ fn slerp_shortest_end<A: Api>(&(q1, q2): &(Q, Q)) -> Option<Compared> {
 
 /// The angle between slerp_shortest(q1, q2, λ1) and slerp_shortest(q1, q2, λ2) is |λ1 - λ2| Θ,
 /// Θ the angle between q1 and σq2, for pairs with sin²Θ ≥ 64 δ (δ below): closer pairs are lerped
-/// in effect (ĉ rounds to within δ of 1), and the first-order model of this bound does not hold.
+/// in effect (ĉ rounds to within δ of 1), and the first-order model of this bound does not hold;
+/// [`slerp_shortest_close`] checks them against the exact weights instead.
 ///
 /// Both points lie in the plane of q1 and q2 (p1, p2 their directions, q1 = ρ1 p1, σq2 = ρ2 p2).
 /// With the exact weights of x, tan φ(x) = g tan x/(1 + ε tan x) for the angle φ from p1, where
@@ -1175,6 +1176,45 @@ fn slerp_shortest_rate<A: Api>(&(q1, q2, l1, l2): &(Q, Q, f64, f64)) -> Option<C
         &[measured],
         &[expected],
     ))
+}
+
+/// slerp_shortest(q1, q2, λ) = r* = W₁ q1 + W₂ σq2 (the exact weights at the angle Θ between
+/// q1 and σq2) for the close pairs the constant-rate check leaves out, sin²Θ < 64δ.
+///
+/// There ĉ is within δ = γ(4) + (|η1| + |η2|)/2 + |η1| of cos Θ, or 1 (then the weights are
+/// 1 - λ and λ, a lerp); θa = acos ĉ has θa² within 2δ of Θ² (d(θ²)/dc = -2θ/sin θ ≈ -2),
+/// also where ĉ = 1 (1 - cos Θ ≤ δ there). Write σq2 = q1 + e, |e| ≤ Θ + (|η1| + |η2|)/2.
+/// r - r* = (ΔW₁ + ΔW₂) q1 + ΔW₂ e + the final roundings u(|W₁| + |W₂| + 1), ΔW = Ŵ - W:
+/// - Ŵ₂ = sin(x̂)/sin θa (1 + 5.5u) with x̂ = λθa(1 + 3u) (acos 2u, the product u), and
+///   W₂(θ) = sin(λθ)/sin θ = λ(1 - (λ² - 1)θ²/6 + ..), so |ΔW₂| ≤ |λ(λ² - 1)|·2δ/6 + 8.5u|λ|;
+/// - Ŵ₁ + Ŵ₂ = cos x̂ + (1 - ĉ)Ŵ₂ (Ŵ₂'s own error enters times 1 - ĉ ≈ 0) with cos's 2u, the
+///   product's u|Ŵ₂| and the subtraction's u|Ŵ₁|; against cos(λΘ) + (1 - cos Θ)W₂:
+///   cos x̂ - cos λΘ ≈ -λΘ·λ(θa - Θ), |θa - Θ| = |θa² - Θ²|/(θa + Θ), so ≤ 2λ²δ; and
+///   (1 - ĉ)Ŵ₂ - (1 - cos Θ)W₂ ≤ δ|W₂| (1 - cos Θ < 32δ times a ΔW₂ of order δ is second order):
+///   |ΔW₁ + ΔW₂| ≤ 2λ²δ + |λ|δ + (2 + |W₂| + |W₁|)u.
+/// The reference in f64: 2ε₆₄(|W₁| + |W₂|).
+fn slerp_shortest_close<A: Api>(&(q1, q2, lambda): &(Q, Q, f64)) -> Option<Compared> {
+    let q2s = shortest_partner::<A>(q1, q2);
+    let theta = angle(&q1, &q2s);
+    let eps = A::EPS;
+    let u = eps / 2.0;
+    let (e1, e2) = (eta(&q1).abs(), eta(&q2).abs());
+    let s = theta.sin();
+    let delta = gamma(4.0, eps) + (e1 + e2) / 2.0 + e1;
+    if s * s >= 64.0 * delta {
+        return None;
+    }
+    let out = A::slerp_shortest(q1, q2, lambda);
+    let (w1, w2, _, _) = slerp_weights(&q1, &q2s, lambda);
+    let want: Q = std::array::from_fn(|i| w1 * q1[i] + w2 * q2s[i]);
+    let l = lambda.abs();
+    let sum = 2.0 * l * l * delta + l * delta + (2.0 + w1.abs() + w2.abs()) * u;
+    let dw2 = (lambda * (lambda * lambda - 1.0)).abs() * delta / 3.0 + 8.5 * u * l;
+    let tol = sum * norm(&q1)
+        + dw2 * (theta + (e1 + e2) / 2.0)
+        + u * (w1.abs() + w2.abs() + 1.0)
+        + 2.0 * EPS64 * (w1.abs() + w2.abs());
+    Some(Compared::new(dist(&out, &want), tol, &out, &want))
 }
 
 /// slerp is finite for q2 = ±q1, and slerp(q1, q1, λ) = q1.
@@ -2347,6 +2387,24 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         },
         opts,
         salt(34),
+    ));
+    let (hard, random) = slerp_inputs::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 14,
+            name: "slerp_shortest",
+            claim: "slerp_shortest(q1, q2, λ) = W₁q1 + W₂σq2 (exact weights) for close pairs, \
+                    sin²Θ < 64δ; tol (2λ²δ + |λ|δ + (2 + |W₁| + |W₂|)u)|q1| \
+                    + (|λ(λ²-1)|δ/3 + 8.5u|λ|)(Θ + (|η1| + |η2|)/2) + u(|W₁| + |W₂| + 1) \
+                    + 2ε₆₄(|W₁| + |W₂|)"
+                .into(),
+            params: &["q1", "q2", "lambda"],
+            hard,
+            random,
+            eval: slerp_shortest_close::<A>,
+        },
+        opts,
+        salt(35),
     ));
     out
 }
