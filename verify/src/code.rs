@@ -1192,6 +1192,7 @@ fn slerp_shortest_rate<A: Api>(&(q1, q2, l1, l2): &(Q, Q, f64, f64)) -> Option<C
 ///   cos x̂ - cos λΘ ≈ -λΘ·λ(θa - Θ), |θa - Θ| = |θa² - Θ²|/(θa + Θ), so ≤ 2λ²δ; and
 ///   (1 - ĉ)Ŵ₂ - (1 - cos Θ)W₂ ≤ δ|W₂| (1 - cos Θ < 32δ times a ΔW₂ of order δ is second order):
 ///   |ΔW₁ + ΔW₂| ≤ 2λ²δ + |λ|δ + (2 + |W₂| + |W₁|)u.
+///
 /// The reference in f64: 2ε₆₄(|W₁| + |W₂|).
 fn slerp_shortest_close<A: Api>(&(q1, q2, lambda): &(Q, Q, f64)) -> Option<Compared> {
     let q2s = shortest_partner::<A>(q1, q2);
