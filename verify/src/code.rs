@@ -2312,16 +2312,19 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         opts,
         salt(27),
     ));
+    // q2 = ±q1: unit q1 and λ.
+    let pm_hard = pairs(&unit_s::<A>(), &scalars_s::<A>(&[0.0, 1.0, 0.5, -1.0, 3.0]));
+    let pm_random = (unit_quat(), lambda())
+        .prop_map(|(q, l)| (store::<A>(q), A::round(l)))
+        .boxed();
     out.push(run::<A, _>(
         Def {
             row: 14,
             name: "slerp",
             claim: "slerp is finite for q2 = ±q1, and slerp(q1, q1, λ) = q1 exactly; tol 0".into(),
             params: &["q1", "lambda"],
-            hard: pairs(&unit_s::<A>(), &scalars_s::<A>(&[0.0, 1.0, 0.5, -1.0, 3.0])),
-            random: (unit_quat(), lambda())
-                .prop_map(|(q, l)| (store::<A>(q), A::round(l)))
-                .boxed(),
+            hard: pm_hard.clone(),
+            random: pm_random.clone(),
             eval: slerp_at_plus_minus::<A>,
         },
         opts,
@@ -2335,16 +2338,13 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
                     + (3 + 2(|1-λ| + |λ|))u)|q1|"
                 .into(),
             params: &["q1", "lambda"],
-            hard: pairs(&unit_s::<A>(), &scalars_s::<A>(&[0.0, 1.0, 0.5, -1.0, 3.0])),
-            random: (unit_quat(), lambda())
-                .prop_map(|(q, l)| (store::<A>(q), A::round(l)))
-                .boxed(),
+            hard: pm_hard,
+            random: pm_random,
             eval: slerp_shortest_at_plus_minus::<A>,
         },
         opts,
         salt(24),
     ));
-    let hard = unit_pairs_hard::<A>();
     out.push(run::<A, _>(
         Def {
             row: 14,
