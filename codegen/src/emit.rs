@@ -383,7 +383,8 @@ impl Emitter<'_> {
                     self.names = saved.clone();
                     let (es, ee, eo) = self.region(&els);
                     self.names = saved.clone();
-                    ops = ops.plus(to.costlier(eo));
+                    // An `unlikely` arm runs out of line, rarely: the count is the other one's.
+                    ops = ops.plus(if cold { eo } else { to.costlier(eo) });
                     let names: Vec<Option<Ident>> = (0..then.len())
                         .map(|i| {
                             let proj = self

@@ -167,7 +167,7 @@ fn entry_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String
     lines.push(layout_doc(layout));
     lines.push(String::new());
     lines.push(format!(
-        "Operations after CSE: {ops} (at a branch, the costlier arm; constants excluded)."
+        "Operations after CSE: {ops} (at a branch, the costlier arm, except for an `unlikely` one, which runs out of line; constants excluded)."
     ));
     lines
 }
