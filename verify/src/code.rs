@@ -395,6 +395,11 @@ fn nmin(a: f64, b: f64) -> f64 {
     }
 }
 
+/// `out` equals `want` bit for bit (up to the sign of zero): tolerance 0.
+fn exactly(out: &[f64], want: &[f64]) -> Compared {
+    Compared::new(max_abs_diff(out, want), 0.0, out, want)
+}
+
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, nmax)
 }
@@ -887,7 +892,7 @@ fn pow_error(t: f64, eps: f64) -> f64 {
 fn pow_zero<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let out = A::pow(q, 0.0);
     let id = A::identity();
-    Some(Compared::new(max_abs_diff(&out, &id), 0.0, &out, &id))
+    Some(exactly(&out, &id))
 }
 
 /// pow(q, 1) = q for nonzero q, within P(1)|q| (see [`pow_error`]).
@@ -978,7 +983,7 @@ fn slerp_norm<A: Api>(&(q1, q2, lambda): &(Q, Q, f64)) -> Option<Compared> {
 /// times 1.
 fn slerp_start<A: Api>(&(q1, q2): &(Q, Q)) -> Option<Compared> {
     let out = A::slerp(q1, q2, 0.0);
-    Some(Compared::new(max_abs_diff(&out, &q1), 0.0, &out, &q1))
+    Some(exactly(&out, &q1))
 }
 
 /// slerp(q1, q2, 1) = q2.
@@ -1103,7 +1108,7 @@ fn slerp_shortest_norm<A: Api>(&(q1, q2, lambda): &(Q, Q, f64)) -> Option<Compar
 /// and r = 1·q1 + 0·q2.
 fn slerp_shortest_start<A: Api>(&(q1, q2): &(Q, Q)) -> Option<Compared> {
     let out = A::slerp_shortest(q1, q2, 0.0);
-    Some(Compared::new(max_abs_diff(&out, &q1), 0.0, &out, &q1))
+    Some(exactly(&out, &q1))
 }
 
 /// slerp_shortest(q1, q2, 1) = σq2.
