@@ -932,7 +932,7 @@ impl Doc<'_> {
 
     fn ops(&self, idx: usize) -> Vec<(String, String)> {
         let per = |layout| -> Vec<(String, String)> {
-            generate_function(self.spec, idx, layout, Scalar::F64)
+            generate_function(self.spec, idx, layout, Scalar::F64, false)
                 .into_iter()
                 .map(|f| (f.name, f.ops.to_string()))
                 .collect()

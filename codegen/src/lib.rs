@@ -6,6 +6,7 @@
 
 pub mod doc;
 pub mod emit;
+pub mod lanes;
 pub mod latex;
 
 use std::collections::BTreeSet;
@@ -172,11 +173,22 @@ fn entry_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String
     lines
 }
 
-/// Generates one function from entry `idx` (with its checked variant, if it has one).
-pub fn generate_function(spec: &Spec, idx: usize, layout: Layout, scalar: Scalar) -> Vec<Function> {
+/// Generates one function from entry `idx` (with its checked variant, if it has one). With
+/// `lanes`, an `f32` function whose results are a lane form ([`lanes`]) also gets its SSE2
+/// body, used on x86-64.
+pub fn generate_function(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    scalar: Scalar,
+    lanes: bool,
+) -> Vec<Function> {
     let e = &spec.entries[idx];
     let x = expand_entry(spec, idx, layout);
     let body = emit::emit(&x.graph, &x.outputs, &e.params, layout, scalar);
+    let lane_form = (lanes && scalar == Scalar::F32 && e.ret == Type::Quat)
+        .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
+        .flatten();
     let name = format_ident!("{}", e.name);
     let params: Vec<TokenStream> = e
         .params
@@ -192,17 +204,51 @@ pub fn generate_function(spec: &Spec, idx: usize, layout: Layout, scalar: Scalar
         (Some((s, v)), Type::Scalar | Type::Bool) => (s.clone(), v.clone()),
         _ => (body.stmts.clone(), result_tokens(e.ret, &body.exprs)),
     };
-    let docs = doc_attrs(&entry_doc(spec, e, layout, body.ops));
+    let mut doc = entry_doc(spec, e, layout, body.ops);
+    let tokens = match lane_form {
+        None => {
+            let docs = doc_attrs(&doc);
+            quote! {
+                #docs
+                #[inline]
+                pub fn #name(#(#params),*) -> #ret {
+                    #(#stmts)*
+                    #result
+                }
+            }
+        }
+        Some(form) => {
+            let (sse2, lops) = form.sse2_body(&e.params);
+            doc.push(String::new());
+            doc.push(format!(
+                "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \
+                 products, {} sums and differences, {} sign flips): the same products summed in \
+                 the same order as the scalar form used elsewhere, so the same results, bit for \
+                 bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the store \
+                 to `[f32; 4]` that SSE2 intrinsics take.",
+                lops.shuffles, lops.products, lops.sums, lops.sign_flips
+            ));
+            let docs = doc_attrs(&doc);
+            quote! {
+                #docs
+                #[inline]
+                pub fn #name(#(#params),*) -> #ret {
+                    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+                    {
+                        #sse2
+                    }
+                    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+                    {
+                        #(#stmts)*
+                        #result
+                    }
+                }
+            }
+        }
+    };
     let mut out = vec![Function {
         name: e.name.clone(),
-        tokens: quote! {
-            #docs
-            #[inline]
-            pub fn #name(#(#params),*) -> #ret {
-                #(#stmts)*
-                #result
-            }
-        },
+        tokens,
         ops: body.ops,
         funcs: body.funcs,
     }];
@@ -332,6 +378,8 @@ pub struct Selection {
     pub functions: Option<Vec<String>>,
     /// Whether to include the `table` module of literal forms.
     pub table: bool,
+    /// Only the scalar form of every function: no SSE2 body for lane forms ([`lanes`]).
+    pub scalar_only: bool,
 }
 
 /// Generates the text of one module: header, math shims, public functions, `table` module.
@@ -361,7 +409,7 @@ pub fn generate_module(
         if !wanted {
             continue;
         }
-        for f in generate_function(spec, i, layout, scalar) {
+        for f in generate_function(spec, i, layout, scalar, !selection.scalar_only) {
             // A checked variant only when it is selected; its base always comes with it.
             let variant_unwanted = e.kind == EntryKind::Public
                 && f.name != e.name
@@ -454,6 +502,7 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
     let sel = Selection {
         functions: None,
         table: true,
+        scalar_only: false,
     };
     let mut out = Vec::new();
     for layout in Layout::ALL {

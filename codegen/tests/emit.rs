@@ -198,6 +198,71 @@ fn an_emitted_subset_compiles_into_a_program_that_runs() {
     }
 }
 
+const SAME_MAIN: &str = r#"
+#[path = "lanes.rs"]
+mod lanes;
+#[path = "scalar.rs"]
+mod scalar;
+
+fn main() {
+    // Every bit pattern is a component: all exponents, signed zeros, subnormals, infinities,
+    // NaNs; and small integers, whose products cancel exactly.
+    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x
+    };
+    let mut component = move || {
+        let r = next();
+        if r & 1 == 0 {
+            f32::from_bits((r >> 32) as u32)
+        } else {
+            ((r >> 8) % 9) as f32 - 4.0
+        }
+    };
+    let same = |a: [f32; 4], b: [f32; 4]| {
+        a.iter()
+            .zip(&b)
+            .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+    };
+    for n in 0..200_000 {
+        let a = [component(), component(), component(), component()];
+        let b = [component(), component(), component(), component()];
+        let (got, want) = (lanes::mul(a, b), scalar::mul(a, b));
+        assert!(same(got, want), "case {n}: mul({a:?}, {b:?}) = {got:?}, scalar {want:?}");
+    }
+    println!("ok");
+}
+"#;
+
+#[test]
+fn the_sse2_mul_computes_the_scalar_mul_bit_for_bit() {
+    for layout in ["sv", "vs"] {
+        let dir = scratch(&format!("lanes_{layout}"));
+        let args = ["--layout", layout, "--scalar", "f32", "--functions", "mul"];
+        let lanes = emit(&dir, "lanes.rs", &args);
+        let scalar = emit(&dir, "scalar.rs", &[&args[..], &["--scalar-only"]].concat());
+        assert!(lanes.contains("_mm_mul_ps"), "{lanes}");
+        assert!(!scalar.contains("_mm_"), "{scalar}");
+        assert!(
+            scalar.contains("--scalar-only"),
+            "the command line in the header"
+        );
+        std::fs::write(dir.join("main.rs"), SAME_MAIN).expect("write main.rs");
+        compile(&dir, "main.rs", "bin");
+        let exe = dir.join(format!("main{}", std::env::consts::EXE_SUFFIX));
+        let out = run(&mut Command::new(&exe));
+        assert!(
+            out.status.success(),
+            "{layout}: the program failed:\n{}",
+            text(&out.stderr)
+        );
+        assert_eq!(text(&out.stdout).trim(), "ok");
+    }
+}
+
 #[test]
 fn a_checked_variant_brings_the_function_it_calls() {
     let dir = scratch("checked");

@@ -6,7 +6,8 @@
 //!   `// error: <part of the message>` and `// at: <line>:<col>`;
 //! - `examples/run/<name>.qspec` is generated for every layout and scalar type with
 //!   [`MathBackend::Std`], compiled by `rustc` (`$RUSTC` if set) together with `<name>_main.rs`,
-//!   and run: the main file's assertions decide. It sees `mod generated`, `type T` (the scalar
+//!   and run: the main file's assertions decide. It sees `mod generated`, `mod scalar_only` (the
+//!   same spec generated with `Selection::scalar_only`: no SSE2 bodies), `type T` (the scalar
 //!   type) and `const LAYOUT: &str` (`"sv"` or `"vs"`).
 //!
 //! The empty file and non-UTF-8 input cannot carry a comment header, so they are tested here
@@ -75,10 +76,11 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     format!("panicked: {msg}")
 }
 
-fn selection() -> Selection {
+fn selection(scalar_only: bool) -> Selection {
     Selection {
         functions: None,
         table: true,
+        scalar_only,
     }
 }
 
@@ -90,13 +92,23 @@ fn provenance(name: &str) -> Provenance {
 }
 
 fn generate(spec: &Spec, name: &str, layout: Layout, scalar: Scalar) -> Result<Module, String> {
+    generate_with(spec, name, layout, scalar, false)
+}
+
+fn generate_with(
+    spec: &Spec,
+    name: &str,
+    layout: Layout,
+    scalar: Scalar,
+    scalar_only: bool,
+) -> Result<Module, String> {
     catch_unwind(AssertUnwindSafe(|| {
         generate_module(
             spec,
             layout,
             scalar,
             MathBackend::Std,
-            &selection(),
+            &selection(scalar_only),
             &provenance(name),
         )
     }))
@@ -275,11 +287,12 @@ fn non_utf8_bytes_are_rejected_where_they_are() {
     }
 }
 
-/// The crate root of a run example: the generated module, `T`, `LAYOUT`, then the main file.
+/// The crate root of a run example: the generated module, the same without SSE2 bodies, `T`,
+/// `LAYOUT`, then the main file.
 fn crate_root(
     spec_name: &str,
     main_name: &str,
-    module: &str,
+    (module, scalar_only): (&str, &str),
     layout: Layout,
     scalar: Scalar,
     main: &str,
@@ -289,6 +302,8 @@ fn crate_root(
          {scalar}, with {main_name}.\n\n\
          #[allow(dead_code)]\n\
          mod generated {{\n{module}}}\n\n\
+         #[allow(dead_code)]\n\
+         mod scalar_only {{\n{scalar_only}}}\n\n\
          #[allow(dead_code)]\n\
          type T = {scalar};\n\
          #[allow(dead_code)]\n\
@@ -398,7 +413,10 @@ fn run_examples_compile_and_pass_their_asserts() {
             for scalar in [Scalar::F32, Scalar::F64] {
                 programs += 1;
                 let config = format!("{name} ({}, {})", layout.name(), scalar.name());
-                let module = match generate(&spec, &name, layout, scalar) {
+                let modules = generate(&spec, &name, layout, scalar).and_then(|m| {
+                    generate_with(&spec, &name, layout, scalar, true).map(|s| (m, s))
+                });
+                let (module, scalar_only) = match modules {
                     Ok(m) => m,
                     Err(e) => {
                         failures.push(format!("{config}: {e}"));
@@ -406,7 +424,14 @@ fn run_examples_compile_and_pass_their_asserts() {
                     }
                 };
                 let dir = root.join(format!("{stem}_{}_{}", layout.name(), scalar.name()));
-                let source = crate_root(&name, &main_name, &module.text, layout, scalar, &main);
+                let source = crate_root(
+                    &name,
+                    &main_name,
+                    (&module.text, &scalar_only.text),
+                    layout,
+                    scalar,
+                    &main,
+                );
                 if let Err(e) = build_and_run(&rustc, &dir, &source) {
                     failures.push(format!("{config}: {e}"));
                 }

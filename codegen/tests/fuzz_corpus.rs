@@ -126,6 +126,7 @@ fn accepted_mutants_compile() {
     let selection = Selection {
         functions: None,
         table: true,
+        scalar_only: false,
     };
     let generate = |spec: &quatspec_core::Spec| {
         generate_module(

@@ -30,6 +30,7 @@ pub fn check(bytes: &[u8]) -> Result<(), String> {
     let selection = Selection {
         functions: None,
         table: true,
+        scalar_only: false,
     };
     for layout in Layout::ALL {
         for scalar in Scalar::ALL {

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! quatspec-gen doc [--out FILE] [--audit FILE] [--spec FILE]
-//! quatspec-gen emit --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--spec FILE] [--out FILE]
+//! quatspec-gen emit --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--scalar-only] [--spec FILE] [--out FILE]
 //! ```
 //!
 //! Every error goes to stderr with a non-zero exit status: 2 for bad arguments, 1 for anything
@@ -23,9 +23,12 @@ usage:
       renders CONVENTIONS.md from the spec: the conventions, the table of both layouts (rows 1
       to 14), the index maps, and each row's functions and claims; with --audit FILE (the report
       of `cargo run --release -p quatspec-verify -- --json FILE`), each row's audit results
-  quatspec-gen emit --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--spec FILE] [--out FILE]
+  quatspec-gen emit --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--scalar-only]
+                   [--spec FILE] [--out FILE]
       writes one standalone Rust file (no dependency; `rustc --edition 2021 --crate-type lib`)
-      with the requested functions (all public ones by default), each with its rustdoc
+      with the requested functions (all public ones by default), each with its rustdoc; an f32
+      function whose four results are one tree of sums of products (`mul`) also gets an SSE2
+      body for x86-64, the same results bit for bit; --scalar-only leaves it out
 
   --spec FILE   a spec in the quatspec language (default: the project's core/spec/quaternions.qspec)
   --out FILE    where to write (default: standard output)
@@ -60,6 +63,7 @@ struct Options {
     layout: Option<Layout>,
     scalar: Option<Scalar>,
     functions: Option<Vec<String>>,
+    scalar_only: bool,
 }
 
 fn main() -> ExitCode {
@@ -134,7 +138,14 @@ fn options(command: &str, args: &[String]) -> Result<Options, Failure> {
         }
         let allowed: &[&str] = match command {
             "doc" => &["--out", "--spec", "--audit"],
-            _ => &["--out", "--spec", "--layout", "--scalar", "--functions"],
+            _ => &[
+                "--out",
+                "--spec",
+                "--layout",
+                "--scalar",
+                "--functions",
+                "--scalar-only",
+            ],
         };
         if !allowed.contains(&flag) {
             return Err(usage(if flag.starts_with('-') {
@@ -142,6 +153,16 @@ fn options(command: &str, args: &[String]) -> Result<Options, Failure> {
             } else {
                 format!("unexpected argument `{a}`")
             }));
+        }
+        if flag == "--scalar-only" {
+            if inline.is_some() {
+                return Err(usage("`--scalar-only` takes no value"));
+            }
+            if o.scalar_only {
+                return Err(usage("`--scalar-only` is given twice"));
+            }
+            o.scalar_only = true;
+            continue;
         }
         let value = match inline {
             Some(v) => v,
@@ -345,6 +366,7 @@ fn emit(opts: &Options, args: &[String]) -> Result<(), Failure> {
     let selection = Selection {
         functions: opts.functions.clone(),
         table: false,
+        scalar_only: opts.scalar_only,
     };
     let words: Vec<String> = args.iter().map(|a| shell_word(a)).collect();
     let provenance = Provenance {

@@ -1,0 +1,88 @@
+// Compiled with `mod generated` and `mod scalar_only` (from lanes.qspec), `type T` and
+// `const LAYOUT` in front.
+
+/// A quaternion from (s, x, y, z) in the storage order of the layout.
+fn quat(s: T, x: T, y: T, z: T) -> [T; 4] {
+    match LAYOUT {
+        "sv" => [s, x, y, z],
+        "vs" => [x, y, z, s],
+        other => panic!("unknown layout {other}"),
+    }
+}
+
+/// The same bits in every component, or NaN in both (a NaN's sign is not defined).
+fn same(a: [T; 4], b: [T; 4]) -> bool {
+    a.iter()
+        .zip(&b)
+        .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+}
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A component: special values, small integers (exact sums and cancellations, signed
+    /// zeros), or any magnitude from subnormal to near overflow.
+    fn component(&mut self) -> T {
+        let specials = [0.0, -0.0, 1.0, -1.0, T::INFINITY, T::NEG_INFINITY, T::NAN, T::MAX, T::MIN_POSITIVE];
+        let r = self.next();
+        match r % 4 {
+            0 => specials[(r >> 8) as usize % specials.len()],
+            1 => ((r >> 8) % 7) as T - 3.0,
+            _ => {
+                let m = ((r >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
+                let e = ((r >> 3) % 256) as i32 - 150;
+                (m * 2f64.powi(e)) as T
+            }
+        }
+    }
+
+    fn quat(&mut self) -> [T; 4] {
+        [self.component(), self.component(), self.component(), self.component()]
+    }
+}
+
+fn main() {
+    use generated::*;
+    let a = quat(1.0, 2.0, 3.0, 4.0);
+    let b = quat(5.0, 6.0, 7.0, 8.0);
+    assert_eq!(mul(a, b), quat(-60.0, 12.0, 30.0, 24.0), "a b ({LAYOUT})");
+    assert_eq!(mul_dot(a, b), quat(-60.0, 12.0, 30.0, 24.0), "a b ({LAYOUT})");
+    assert_eq!(neg_mul(a, b), quat(60.0, -12.0, -30.0, -24.0), "-(a b) ({LAYOUT})");
+    assert_eq!(square(a), quat(-28.0, 4.0, 6.0, 8.0), "a² ({LAYOUT})");
+    // (1, 2, 3, 4) ⊗ (2, 3, 4, 1): (2 - 22, (3, 4, 1) + 2 (2, 3, 4) + (-13, 10, -1)).
+    assert_eq!(twist(a), quat(-20.0, -6.0, 20.0, 8.0), "twist ({LAYOUT})");
+    assert_eq!(conj_mul(a, a), quat(30.0, 0.0, 0.0, 0.0), "a* a ({LAYOUT})");
+    // (1, -2, -3, -4) ⊗ (5, 6, 7, 8): (5 + 65, (6, 7, 8) + 5 (-2, -3, -4) + (4, -8, 4)).
+    assert_eq!(conj_mul(a, b), quat(70.0, 0.0, -16.0, -8.0), "a* b ({LAYOUT})");
+    // j i = -k, with every zero +0: (0 - 0) - (0 + 0), 0 + 0 + (0 - 0), ...
+    let (i, j) = (quat(0.0, 1.0, 0.0, 0.0), quat(0.0, 0.0, 1.0, 0.0));
+    assert!(same(mul(j, i), quat(0.0, 0.0, 0.0, -1.0)), "j i ({LAYOUT}): {:?}", mul(j, i));
+
+    // Bit for bit the scalar form's results, signed zeros, infinities and overflow included.
+    let mut r = Rng(0x5EED);
+    for n in 0..100_000 {
+        let (a, b) = (r.quat(), r.quat());
+        let pairs: [(&str, [T; 4], [T; 4]); 6] = [
+            ("twist", twist(a), scalar_only::twist(a)),
+            ("mul", mul(a, b), scalar_only::mul(a, b)),
+            ("neg_mul", neg_mul(a, b), scalar_only::neg_mul(a, b)),
+            ("square", square(a), scalar_only::square(a)),
+            ("conj_mul", conj_mul(a, b), scalar_only::conj_mul(a, b)),
+            ("mul_dot", mul_dot(a, b), scalar_only::mul_dot(a, b)),
+        ];
+        for (name, got, want) in pairs {
+            assert!(
+                same(got, want),
+                "{name} ({LAYOUT}), case {n}: {a:?} {b:?}: {got:?}, the scalar form {want:?}"
+            );
+        }
+    }
+}
