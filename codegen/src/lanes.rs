@@ -21,25 +21,54 @@ use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 use quatspec_core::graph::{Graph, Id, Node};
+use quatspec_core::layout::Layout;
 use quatspec_core::model::{Param, Type};
 
-/// A component of a parameter: (parameter, storage index).
-type Input = (u16, u16);
+use crate::{emit, Scalar};
+
+/// Where the lanes of a factor vector come from: a quaternion parameter (lane k of the loaded
+/// vector is its storage index k) or the values the scalar code computes first, gathered into
+/// one vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Source {
+    Param(u16),
+    Computed,
+}
+
+/// One lane's factor: a component of a quaternion parameter or a computed value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Factor {
+    Param(u16, u16),
+    Computed(Id),
+}
+
+impl Factor {
+    fn source(self) -> Source {
+        match self {
+            Factor::Param(p, _) => Source::Param(p),
+            Factor::Computed(_) => Source::Computed,
+        }
+    }
+}
 
 /// One lane's tree.
 enum Lane {
-    Mul(Input, Input),
+    Mul(Factor, Factor),
+    Value(Factor),
     Add(Box<Lane>, Box<Lane>),
     Sub(Box<Lane>, Box<Lane>),
     Neg(Box<Lane>),
 }
 
+/// A vector of four factors from one source.
+type Vector = (Source, [Factor; 4]);
+
 /// The four lanes' trees merged: per node, which lanes negate its value.
 enum Tree {
-    /// A product of two factor vectors, each a shuffle of one parameter.
+    /// A factor vector (`y: None`) or the product of two.
     Leaf {
-        x: (u16, [u16; 4]),
-        y: (u16, [u16; 4]),
+        x: Vector,
+        y: Option<Vector>,
         neg: [bool; 4],
     },
     /// `l + r` in the lanes where `sub` is false, `l - r` where it is true.
@@ -63,6 +92,29 @@ pub struct LaneOps {
 /// A function's results as one tree over four lanes.
 pub struct LaneForm {
     tree: Tree,
+    /// The computed values, by lane of their vector.
+    computed: Vec<(Id, u16)>,
+}
+
+/// A factor: a quaternion parameter's component, possibly negated ((-x) y = -(x y), bit for
+/// bit), or any other value, computed by the scalar code.
+fn factor(g: &Graph, id: Id, params: &[Param]) -> (Factor, bool) {
+    let mut inner = id;
+    let mut neg = false;
+    while let Node::Neg(a) = g.node(inner) {
+        neg = !neg;
+        inner = *a;
+    }
+    match g.node(inner) {
+        Node::Input { param, index }
+            if params
+                .get(*param as usize)
+                .is_some_and(|p| p.ty == Type::Quat) =>
+        {
+            (Factor::Param(*param, *index), neg)
+        }
+        _ => (Factor::Computed(id), false),
+    }
 }
 
 fn lane(g: &Graph, id: Id, params: &[Param], depth: usize) -> Option<Lane> {
@@ -70,35 +122,20 @@ fn lane(g: &Graph, id: Id, params: &[Param], depth: usize) -> Option<Lane> {
     if depth > 8 {
         return None;
     }
-    // A component, possibly negated: (-x) y = -(x y), bit for bit.
-    let input = |mut id: Id| {
-        let mut neg = false;
-        while let Node::Neg(inner) = g.node(id) {
-            neg = !neg;
-            id = *inner;
-        }
-        match g.node(id) {
-            Node::Input { param, index } if params.get(*param as usize)?.ty == Type::Quat => {
-                Some(((*param, *index), neg))
-            }
-            _ => None,
-        }
-    };
     let sub = |a: Id| lane(g, a, params, depth + 1).map(Box::new);
+    let signed = |l: Lane, neg: bool| if neg { Lane::Neg(Box::new(l)) } else { l };
     Some(match g.node(id) {
         Node::Mul(a, b) => {
-            let ((x, nx), (y, ny)) = (input(*a)?, input(*b)?);
-            let m = Lane::Mul(x, y);
-            if nx != ny {
-                Lane::Neg(Box::new(m))
-            } else {
-                m
-            }
+            let ((x, nx), (y, ny)) = (factor(g, *a, params), factor(g, *b, params));
+            signed(Lane::Mul(x, y), nx != ny)
         }
         Node::Add(a, b) => Lane::Add(sub(*a)?, sub(*b)?),
         Node::Sub(a, b) => Lane::Sub(sub(*a)?, sub(*b)?),
         Node::Neg(a) => Lane::Neg(sub(*a)?),
-        _ => return None,
+        _ => {
+            let (x, neg) = factor(g, id, params);
+            signed(Lane::Value(x), neg)
+        }
     })
 }
 
@@ -117,26 +154,40 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
     let neg = stripped.map(|(_, n)| n);
     let nodes = stripped.map(|(l, _)| l);
     match nodes[0] {
+        Lane::Value(x0) => {
+            let mut x = [*x0; 4];
+            for (k, node) in nodes.iter().enumerate() {
+                match node {
+                    Lane::Value(a) if a.source() == x0.source() => x[k] = *a,
+                    _ => return None,
+                }
+            }
+            Some(Tree::Leaf {
+                x: (x0.source(), x),
+                y: None,
+                neg,
+            })
+        }
         Lane::Mul(x0, y0) => {
-            let (px, py) = (x0.0, y0.0);
-            let mut x = [0u16; 4];
-            let mut y = [0u16; 4];
+            let (px, py) = (x0.source(), y0.source());
+            let mut x = [*x0; 4];
+            let mut y = [*y0; 4];
             for (k, node) in nodes.iter().enumerate() {
                 let Lane::Mul(a, b) = node else { return None };
-                // x * y = y * x: take each lane's factors in the order of lane 0's parameters.
-                let (a, b) = if (a.0, b.0) == (px, py) {
+                // x * y = y * x: take each lane's factors in the order of lane 0's sources.
+                let (a, b) = if (a.source(), b.source()) == (px, py) {
                     (a, b)
-                } else if (b.0, a.0) == (px, py) {
+                } else if (b.source(), a.source()) == (px, py) {
                     (b, a)
                 } else {
                     return None;
                 };
-                x[k] = a.1;
-                y[k] = b.1;
+                x[k] = *a;
+                y[k] = *b;
             }
             Some(Tree::Leaf {
                 x: (px, x),
-                y: (py, y),
+                y: Some((py, y)),
                 neg,
             })
         }
@@ -167,9 +218,69 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
     }
 }
 
-/// The lane form of `outputs`, if the four are one tree with at least two products.
+impl Tree {
+    fn vectors(&self, f: &mut impl FnMut(&Vector)) {
+        match self {
+            Tree::Leaf { x, y, .. } => {
+                f(x);
+                if let Some(y) = y {
+                    f(y);
+                }
+            }
+            Tree::Bin { l, r, .. } => {
+                l.vectors(f);
+                r.vectors(f);
+            }
+        }
+    }
+
+    fn has_product(&self) -> bool {
+        match self {
+            Tree::Leaf { y, .. } => y.is_some(),
+            Tree::Bin { l, r, .. } => l.has_product() || r.has_product(),
+        }
+    }
+}
+
+/// The lane (storage index or place in the computed vector) of each of a vector's factors.
+fn indices(v: &Vector, computed: &[(Id, u16)]) -> [u16; 4] {
+    v.1.map(|f| match f {
+        Factor::Param(_, i) => i,
+        Factor::Computed(id) => computed
+            .iter()
+            .find(|(c, _)| *c == id)
+            .map_or(0, |(_, lane)| *lane),
+    })
+}
+
+/// The shuffles a tree needs with the computed values in the given lanes.
+fn shuffles(tree: &Tree, computed: &[(Id, u16)]) -> usize {
+    let mut distinct: Vec<(Source, [u16; 4])> = Vec::new();
+    tree.vectors(&mut |v| {
+        let key = (v.0, indices(v, computed));
+        if key.1 != [0, 1, 2, 3] && !distinct.contains(&key) {
+            distinct.push(key);
+        }
+    });
+    distinct.len()
+}
+
+/// The names the SSE2 body binds besides the parameters'.
+fn clashes(params: &[Param]) -> bool {
+    params.iter().any(|p| {
+        p.name == "computed"
+            || p.name == "out"
+            || p.name.starts_with("simd")
+            || params.iter().any(|q| p.name == format!("{}_v", q.name))
+    })
+}
+
+/// The lane form of `outputs`, if the four are one tree of sums, differences and negations
+/// whose leaves at each place are, in every lane, products of two factor vectors (or one
+/// factor vector) from one source each: a quaternion parameter, or at most four other values,
+/// computed first by the scalar code.
 pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm> {
-    if outputs.len() != 4 {
+    if outputs.len() != 4 || clashes(params) {
         return None;
     }
     let lanes: Vec<Lane> = outputs
@@ -177,58 +288,113 @@ pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm
         .map(|&o| lane(g, o, params, 0))
         .collect::<Option<_>>()?;
     let tree = merge([&lanes[0], &lanes[1], &lanes[2], &lanes[3]])?;
-    matches!(tree, Tree::Bin { .. }).then_some(LaneForm { tree })
+    if !matches!(tree, Tree::Bin { .. }) || !tree.has_product() {
+        return None;
+    }
+    let mut nodes: Vec<Id> = Vec::new();
+    tree.vectors(&mut |v| {
+        for f in v.1 {
+            if let Factor::Computed(id) = f {
+                if !nodes.contains(&id) {
+                    nodes.push(id);
+                }
+            }
+        }
+    });
+    if nodes.len() > 4 {
+        return None;
+    }
+    // The lanes of the computed values: the assignment with the fewest shuffles, the first in
+    // lexicographic order among equals.
+    let mut best: Option<(usize, Vec<(Id, u16)>)> = None;
+    for perm in permutations(nodes.len()) {
+        let computed: Vec<(Id, u16)> = nodes.iter().copied().zip(perm).collect();
+        let cost = shuffles(&tree, &computed);
+        if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+            best = Some((cost, computed));
+        }
+    }
+    let computed = best.map(|(_, c)| c).unwrap_or_default();
+    Some(LaneForm { tree, computed })
+}
+
+/// Every way to place `n` ≤ 4 values in distinct lanes of four, in lexicographic order.
+fn permutations(n: usize) -> Vec<Vec<u16>> {
+    let mut out = vec![Vec::new()];
+    for _ in 0..n {
+        out = out
+            .into_iter()
+            .flat_map(|p: Vec<u16>| {
+                (0..4u16)
+                    .filter(|l| !p.contains(l))
+                    .map(|l| {
+                        let mut q = p.clone();
+                        q.push(l);
+                        q
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+    }
+    out
 }
 
 struct Writer<'a> {
     params: &'a [Param],
+    computed: &'a [(Id, u16)],
     stmts: Vec<TokenStream>,
-    shuffles: BTreeMap<(u16, [u16; 4]), Ident>,
-    loaded: BTreeMap<u16, Ident>,
+    shuffles: BTreeMap<(Source, [u16; 4]), Ident>,
+    loaded: BTreeMap<Source, Ident>,
     counter: usize,
     ops: LaneOps,
 }
 
 impl Writer<'_> {
     fn fresh(&mut self) -> Ident {
-        let id = format_ident!("v{}", self.counter);
+        let id = format_ident!("simd{}", self.counter);
         self.counter += 1;
         id
     }
 
-    fn load(&mut self, p: u16) -> Ident {
-        if let Some(v) = self.loaded.get(&p) {
+    fn load(&mut self, src: Source) -> Ident {
+        if let Some(v) = self.loaded.get(&src) {
             return v.clone();
         }
-        let name = format_ident!("{}", self.params[p as usize].name);
-        let v = format_ident!("{}_v", self.params[p as usize].name);
+        let (name, v) = match src {
+            Source::Param(p) => {
+                let name = &self.params[p as usize].name;
+                (format_ident!("{name}"), format_ident!("{name}_v"))
+            }
+            Source::Computed => (format_ident!("computed"), format_ident!("computed_v")),
+        };
         self.stmts
             .push(quote! { let #v = _mm_loadu_ps(#name.as_ptr()); });
-        self.loaded.insert(p, v.clone());
+        self.loaded.insert(src, v.clone());
         v
     }
 
-    /// The vector whose lane k is component `idx[k]` of parameter `p`.
-    fn factor(&mut self, (p, idx): (u16, [u16; 4])) -> Ident {
-        let base = self.load(p);
+    /// The vector whose lane k is factor k of `v`.
+    fn vector(&mut self, v: &Vector) -> Ident {
+        let idx = indices(v, self.computed);
+        let base = self.load(v.0);
         if idx == [0, 1, 2, 3] {
             return base;
         }
-        if let Some(v) = self.shuffles.get(&(p, idx)) {
+        if let Some(v) = self.shuffles.get(&(v.0, idx)) {
             return v.clone();
         }
-        // Two bits per lane, lane 3 first: `0b11_11_11_11` broadcasts component 3.
+        // Two bits per lane, lane 3 first: `0b11_11_11_11` broadcasts element 3.
         let [i0, i1, i2, i3] = idx;
         let imm = syn::LitInt::new(
             &format!("0b{i3:02b}_{i2:02b}_{i1:02b}_{i0:02b}"),
             proc_macro2::Span::call_site(),
         );
-        let v = self.fresh();
+        let out = self.fresh();
         self.stmts
-            .push(quote! { let #v = _mm_shuffle_ps::<#imm>(#base, #base); });
+            .push(quote! { let #out = _mm_shuffle_ps::<#imm>(#base, #base); });
         self.ops.shuffles += 1;
-        self.shuffles.insert((p, idx), v.clone());
-        v
+        self.shuffles.insert((v.0, idx), out.clone());
+        out
     }
 
     /// `v` with the sign bit of the lanes in `mask` flipped (itself if none).
@@ -254,8 +420,12 @@ impl Writer<'_> {
 
     fn tree(&mut self, t: &Tree) -> Ident {
         match t {
-            Tree::Leaf { x, y, neg } => {
-                let (a, b) = (self.factor(*x), self.factor(*y));
+            Tree::Leaf { x, y: None, neg } => {
+                let v = self.vector(x);
+                self.flip(v, *neg)
+            }
+            Tree::Leaf { x, y: Some(y), neg } => {
+                let (a, b) = (self.vector(x), self.vector(y));
                 let v = self.fresh();
                 self.stmts.push(quote! { let #v = _mm_mul_ps(#a, #b); });
                 self.ops.products += 1;
@@ -283,10 +453,12 @@ impl Writer<'_> {
 }
 
 impl LaneForm {
-    /// The body of an `f32` function computing the form with SSE2, and what it costs.
-    pub fn sse2_body(&self, params: &[Param]) -> (TokenStream, LaneOps) {
+    /// The body of an `f32` function computing the form with SSE2, and what it costs: the
+    /// scalar code of the computed values (if any), then the vector code.
+    pub fn sse2_body(&self, g: &Graph, params: &[Param], layout: Layout) -> (TokenStream, LaneOps) {
         let mut w = Writer {
             params,
+            computed: &self.computed,
             stmts: Vec::new(),
             shuffles: BTreeMap::new(),
             loaded: BTreeMap::new(),
@@ -295,10 +467,29 @@ impl LaneForm {
         };
         let v = w.tree(&self.tree);
         let stmts = w.stmts;
+        let prelude = if self.computed.is_empty() {
+            quote! {}
+        } else {
+            let ids: Vec<Id> = self.computed.iter().map(|(id, _)| *id).collect();
+            let body = emit::emit(g, &ids, params, layout, Scalar::F32);
+            let mut elems = vec![quote! { 0.0 }; 4];
+            for (e, (_, lane)) in body.exprs.iter().zip(&self.computed) {
+                elems[*lane as usize] = e.clone();
+            }
+            let pre = body.stmts;
+            quote! {
+                #(#pre)*
+                let computed: [f32; 4] = [#(#elems),*];
+            }
+        };
+        // The scalar prelude reads or discards every parameter; without one, those not loaded
+        // are discarded here.
         let unused: Vec<TokenStream> = params
             .iter()
             .enumerate()
-            .filter(|(i, _)| !w.loaded.contains_key(&(*i as u16)))
+            .filter(|(i, _)| {
+                self.computed.is_empty() && !w.loaded.contains_key(&Source::Param(*i as u16))
+            })
             .map(|(_, p)| {
                 let n = format_ident!("{}", p.name);
                 quote! { let _ = #n; }
@@ -306,6 +497,7 @@ impl LaneForm {
             .collect();
         let body = quote! {
             use core::arch::x86_64::*;
+            #prelude
             #(#unused)*
             let mut out = [0.0f32; 4];
             unsafe {

@@ -218,7 +218,7 @@ pub fn generate_function(
             }
         }
         Some(form) => {
-            let (sse2, lops) = form.sse2_body(&e.params);
+            let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
             doc.push(String::new());
             doc.push(format!(
                 "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \

@@ -230,21 +230,53 @@ fn main() {
     for n in 0..200_000 {
         let a = [component(), component(), component(), component()];
         let b = [component(), component(), component(), component()];
-        let (got, want) = (lanes::mul(a, b), scalar::mul(a, b));
-        assert!(same(got, want), "case {n}: mul({a:?}, {b:?}) = {got:?}, scalar {want:?}");
+        let w = [component(), component(), component()];
+        let t = component();
+        // Unit quaternions too: the interpolations assume them.
+        let unit = |q: [f32; 4]| {
+            let n = q.iter().map(|x| x * x).sum::<f32>().sqrt();
+            q.map(|x| x / n)
+        };
+        let (ua, ub, ut) = (unit(a), unit(b), (t / 4.0).fract());
+        let results = [
+            ("mul", lanes::mul(a, b), scalar::mul(a, b)),
+            ("step", lanes::step(a, w, t), scalar::step(a, w, t)),
+            ("integrate", lanes::integrate(a, w, t), scalar::integrate(a, w, t)),
+            ("slerp", lanes::slerp(a, b, t), scalar::slerp(a, b, t)),
+            ("slerp unit", lanes::slerp(ua, ub, ut), scalar::slerp(ua, ub, ut)),
+            (
+                "slerp_shortest",
+                lanes::slerp_shortest(ua, ub, ut),
+                scalar::slerp_shortest(ua, ub, ut),
+            ),
+        ];
+        for (name, got, want) in results {
+            assert!(
+                same(got, want),
+                "case {n}: {name}({a:?}, {b:?}, {w:?}, {t:?}) = {got:?}, scalar {want:?}"
+            );
+        }
     }
     println!("ok");
 }
 "#;
 
 #[test]
-fn the_sse2_mul_computes_the_scalar_mul_bit_for_bit() {
+fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
     for layout in ["sv", "vs"] {
         let dir = scratch(&format!("lanes_{layout}"));
-        let args = ["--layout", layout, "--scalar", "f32", "--functions", "mul"];
+        let functions = "mul,step,integrate,slerp,slerp_shortest";
+        let args = [
+            "--layout",
+            layout,
+            "--scalar",
+            "f32",
+            "--functions",
+            functions,
+        ];
         let lanes = emit(&dir, "lanes.rs", &args);
         let scalar = emit(&dir, "scalar.rs", &[&args[..], &["--scalar-only"]].concat());
-        assert!(lanes.contains("_mm_mul_ps"), "{lanes}");
+        assert_eq!(lanes.matches("_mm_storeu_ps").count(), 5, "{lanes}");
         assert!(!scalar.contains("_mm_"), "{scalar}");
         assert!(
             scalar.contains("--scalar-only"),

@@ -62,6 +62,8 @@ fn main() {
     assert_eq!(conj_mul(a, a), quat(30.0, 0.0, 0.0, 0.0), "a* a ({LAYOUT})");
     // (1, -2, -3, -4) ⊗ (5, 6, 7, 8): (5 + 65, (6, 7, 8) + 5 (-2, -3, -4) + (4, -8, 4)).
     assert_eq!(conj_mul(a, b), quat(70.0, 0.0, -16.0, -8.0), "a* b ({LAYOUT})");
+    // (2, [4, 3, -2]) ⊗ b = (10 - 29, 2 (6, 7, 8) + 5 (4, 3, -2) + (38, -44, 10)), plus a.
+    assert_eq!(affine(a, b, 2.0), quat(-18.0, 72.0, -12.0, 20.0), "affine ({LAYOUT})");
     // j i = -k, with every zero +0: (0 - 0) - (0 + 0), 0 + 0 + (0 - 0), ...
     let (i, j) = (quat(0.0, 1.0, 0.0, 0.0), quat(0.0, 0.0, 1.0, 0.0));
     assert!(same(mul(j, i), quat(0.0, 0.0, 0.0, -1.0)), "j i ({LAYOUT}): {:?}", mul(j, i));
@@ -70,7 +72,9 @@ fn main() {
     let mut r = Rng(0x5EED);
     for n in 0..100_000 {
         let (a, b) = (r.quat(), r.quat());
-        let pairs: [(&str, [T; 4], [T; 4]); 6] = [
+        let k = r.component();
+        let pairs: [(&str, [T; 4], [T; 4]); 7] = [
+            ("affine", affine(a, b, k), scalar_only::affine(a, b, k)),
             ("twist", twist(a), scalar_only::twist(a)),
             ("mul", mul(a, b), scalar_only::mul(a, b)),
             ("neg_mul", neg_mul(a, b), scalar_only::neg_mul(a, b)),
