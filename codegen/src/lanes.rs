@@ -265,12 +265,13 @@ fn shuffles(tree: &Tree, computed: &[(Id, u16)]) -> usize {
     distinct.len()
 }
 
-/// The names the SSE2 body binds besides the parameters'.
+/// Whether a parameter's name is one the SSE2 body binds or imports (the intrinsics).
 fn clashes(params: &[Param]) -> bool {
     params.iter().any(|p| {
         p.name == "computed"
             || p.name == "out"
             || p.name.starts_with("simd")
+            || p.name.starts_with('_')
             || params.iter().any(|q| p.name == format!("{}_v", q.name))
     })
 }

@@ -54,6 +54,7 @@ fn main() {
     let a = quat(1.0, 2.0, 3.0, 4.0);
     let b = quat(5.0, 6.0, 7.0, 8.0);
     assert_eq!(mul(a, b), quat(-60.0, 12.0, 30.0, 24.0), "a b ({LAYOUT})");
+    assert_eq!(named(a, b), mul(a, b), "named ({LAYOUT})");
     assert_eq!(mul_dot(a, b), quat(-60.0, 12.0, 30.0, 24.0), "a b ({LAYOUT})");
     assert_eq!(neg_mul(a, b), quat(60.0, -12.0, -30.0, -24.0), "-(a b) ({LAYOUT})");
     assert_eq!(square(a), quat(-28.0, 4.0, 6.0, 8.0), "a² ({LAYOUT})");
