@@ -61,16 +61,16 @@ impl OpCount {
 impl fmt::Display for OpCount {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let parts: Vec<String> = [
-            (self.mul, "mul"),
-            (self.add, "add/sub"),
-            (self.div, "div"),
-            (self.neg, "neg"),
-            (self.call, "function calls"),
-            (self.cmp, "comparisons"),
+            (self.mul, "mul", "mul"),
+            (self.add, "add/sub", "add/sub"),
+            (self.div, "div", "div"),
+            (self.neg, "neg", "neg"),
+            (self.call, "function call", "function calls"),
+            (self.cmp, "comparison", "comparisons"),
         ]
         .iter()
-        .filter(|(n, _)| *n > 0)
-        .map(|(n, what)| format!("{n} {what}"))
+        .filter(|(n, _, _)| *n > 0)
+        .map(|(n, one, many)| format!("{n} {}", if *n == 1 { one } else { many }))
         .collect();
         if parts.is_empty() {
             write!(f, "0")
