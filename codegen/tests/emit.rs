@@ -68,6 +68,21 @@ fn compile(dir: &Path, file: &str, crate_type: &str) {
     );
 }
 
+/// Writes `main` to `dir/main.rs`, compiles it, runs it and returns what it printed; `what`
+/// names the program in a failure.
+fn build_and_run(dir: &Path, main: &str, what: &str) -> String {
+    std::fs::write(dir.join("main.rs"), main).expect("write main.rs");
+    compile(dir, "main.rs", "bin");
+    let exe = dir.join(format!("main{}", std::env::consts::EXE_SUFFIX));
+    let out = run(&mut Command::new(&exe));
+    assert!(
+        out.status.success(),
+        "{what}: the program failed:\n{}",
+        text(&out.stderr)
+    );
+    text(&out.stdout)
+}
+
 /// The names of the `pub fn`s at the top level of a generated file.
 fn public_functions(src: &str) -> Vec<String> {
     src.lines()
@@ -184,16 +199,8 @@ fn an_emitted_subset_compiles_into_a_program_that_runs() {
                 "type T = {scalar};\nconst TOL: T = {tol};\nconst LAYOUT: &str = \"{layout}\";\n{}{MAIN}",
                 constructor(layout)
             );
-            std::fs::write(dir.join("main.rs"), main).expect("write main.rs");
-            compile(&dir, "main.rs", "bin");
-            let exe = dir.join(format!("main{}", std::env::consts::EXE_SUFFIX));
-            let out = run(&mut Command::new(&exe));
-            assert!(
-                out.status.success(),
-                "{layout} {scalar}: the program failed:\n{}",
-                text(&out.stderr)
-            );
-            assert_eq!(text(&out.stdout).trim(), format!("ok {layout}"));
+            let out = build_and_run(&dir, &main, &format!("{layout} {scalar}"));
+            assert_eq!(out.trim(), format!("ok {layout}"));
         }
     }
 }
@@ -282,16 +289,7 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
             scalar.contains("--scalar-only"),
             "the command line in the header"
         );
-        std::fs::write(dir.join("main.rs"), SAME_MAIN).expect("write main.rs");
-        compile(&dir, "main.rs", "bin");
-        let exe = dir.join(format!("main{}", std::env::consts::EXE_SUFFIX));
-        let out = run(&mut Command::new(&exe));
-        assert!(
-            out.status.success(),
-            "{layout}: the program failed:\n{}",
-            text(&out.stderr)
-        );
-        assert_eq!(text(&out.stdout).trim(), "ok");
+        assert_eq!(build_and_run(&dir, SAME_MAIN, layout).trim(), "ok");
     }
 }
 
