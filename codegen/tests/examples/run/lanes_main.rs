@@ -65,6 +65,9 @@ fn main() {
     assert_eq!(conj_mul(a, b), quat(70.0, 0.0, -16.0, -8.0), "a* b ({LAYOUT})");
     // (2, [4, 3, -2]) ⊗ b = (10 - 29, 2 (6, 7, 8) + 5 (4, 3, -2) + (38, -44, 10)), plus a.
     assert_eq!(affine(a, b, 2.0), quat(-18.0, 72.0, -12.0, 20.0), "affine ({LAYOUT})");
+    // k = ‖(1, ½, ½, ½)‖² = 1.75: (1.75 · 5 - 10.5, 1.75 (6, 7, 8) + 5 (½, ½, ½) + (½, -1, ½)).
+    let c = quat(1.0, 0.5, 0.5, 0.5);
+    assert_eq!(clamped(c, b), quat(-1.75, 13.5, 13.75, 17.0), "clamped ({LAYOUT})");
     // j i = -k, with every zero +0: (0 - 0) - (0 + 0), 0 + 0 + (0 - 0), ...
     let (i, j) = (quat(0.0, 1.0, 0.0, 0.0), quat(0.0, 0.0, 1.0, 0.0));
     assert!(same(mul(j, i), quat(0.0, 0.0, 0.0, -1.0)), "j i ({LAYOUT}): {:?}", mul(j, i));
@@ -74,7 +77,8 @@ fn main() {
     for n in 0..100_000 {
         let (a, b) = (r.quat(), r.quat());
         let k = r.component();
-        let pairs: [(&str, [T; 4], [T; 4]); 7] = [
+        let pairs: [(&str, [T; 4], [T; 4]); 8] = [
+            ("clamped", clamped(a, b), scalar_only::clamped(a, b)),
             ("affine", affine(a, b, k), scalar_only::affine(a, b, k)),
             ("twist", twist(a), scalar_only::twist(a)),
             ("mul", mul(a, b), scalar_only::mul(a, b)),
