@@ -1,12 +1,15 @@
 //! Lane forms: four results computed four lanes at a time (SSE2), when they are one tree.
 //!
-//! A function whose four results (a quaternion, in storage order) are the same tree of sums
-//! and differences, with leaves that are products of two quaternion parameters' components,
-//! is a *lane form*: each leaf position is one vector product of two shuffled parameters, and
-//! each node one vector sum or difference. The Hamilton product is one: scalar code compiled
-//! from its four sums needs eleven shuffles, since where one lane subtracts while another adds
-//! the compiler blends both results (SSE2 has no `addsubps`); the lane form needs one shuffle
-//! per factor vector and flips signs with `xorps`.
+//! A function whose four results (a quaternion, in storage order) are the same tree of sums,
+//! differences and negations, whose leaves at each place are, in every lane, a product of two
+//! factors (or one factor) drawn from one source each, is a *lane form*: each leaf place is one
+//! vector product of two shuffled source vectors, and each node one vector sum or difference.
+//! A source is a quaternion parameter (lane k of it is storage index k) or the values the
+//! scalar code computes first (at most four, placed in the lanes that need the fewest
+//! shuffles). The Hamilton product is one: scalar code compiled from its four sums needs nine to
+//! eleven shuffles, since where one lane subtracts while another adds the compiler blends both
+//! results (SSE2 has no `addsubps`); the lane form needs one shuffle per factor vector (seven)
+//! and flips signs with `xorps`. `step`'s increment (-a, v) ⊗ q is one over a computed source.
 //!
 //! The lane form computes what the scalar code computes, bit for bit: the same products of the
 //! same operands (a product's operands may swap: `x * y = y * x`), summed in the same tree, and
