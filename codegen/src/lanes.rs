@@ -513,3 +513,29 @@ impl LaneForm {
         (body, w.ops)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::permutations;
+
+    #[test]
+    fn placements_of_computed_values_are_all_there_in_order() {
+        assert_eq!(permutations(0), vec![Vec::<u16>::new()]);
+        assert_eq!(permutations(1), vec![vec![0], vec![1], vec![2], vec![3]]);
+        let two = permutations(2);
+        assert_eq!(two.len(), 12);
+        assert_eq!(two[0], vec![0, 1]);
+        assert_eq!(two[11], vec![3, 2]);
+        let four = permutations(4);
+        assert_eq!(four.len(), 24);
+        assert!(
+            four.windows(2).all(|w| w[0] < w[1]),
+            "lexicographic and distinct"
+        );
+        assert!(four.iter().all(|p| {
+            let mut s = p.clone();
+            s.sort();
+            s == [0, 1, 2, 3]
+        }));
+    }
+}
