@@ -205,18 +205,9 @@ pub fn generate_function(
         _ => (body.stmts.clone(), result_tokens(e.ret, &body.exprs)),
     };
     let mut doc = entry_doc(spec, e, layout, body.ops);
-    let tokens = match lane_form {
-        None => {
-            let docs = doc_attrs(&doc);
-            quote! {
-                #docs
-                #[inline]
-                pub fn #name(#(#params),*) -> #ret {
-                    #(#stmts)*
-                    #result
-                }
-            }
-        }
+    let scalar_body = quote! { #(#stmts)* #result };
+    let fn_body = match lane_form {
+        None => scalar_body,
         Some(form) => {
             let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
             doc.push(String::new());
@@ -228,22 +219,24 @@ pub fn generate_function(
                  to `[f32; 4]` that SSE2 intrinsics take.",
                 lops.shuffles, lops.products, lops.sums, lops.sign_flips
             ));
-            let docs = doc_attrs(&doc);
             quote! {
-                #docs
-                #[inline]
-                pub fn #name(#(#params),*) -> #ret {
-                    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-                    {
-                        #sse2
-                    }
-                    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-                    {
-                        #(#stmts)*
-                        #result
-                    }
+                #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+                {
+                    #sse2
+                }
+                #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+                {
+                    #scalar_body
                 }
             }
+        }
+    };
+    let docs = doc_attrs(&doc);
+    let tokens = quote! {
+        #docs
+        #[inline]
+        pub fn #name(#(#params),*) -> #ret {
+            #fn_body
         }
     };
     let mut out = vec![Function {
