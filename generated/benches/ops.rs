@@ -18,18 +18,10 @@ use quatspec::{sv, vs};
 
 const N: usize = 1024;
 
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
+// The tests' deterministic random numbers (splitmix64).
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::Rng;
 
 /// Inputs in scalar-vector order and f64; every other form is converted from these.
 struct Inputs {
@@ -43,18 +35,19 @@ struct Inputs {
 
 fn inputs(n: usize, seed: u64) -> Inputs {
     let mut r = Rng(seed);
-    let unit =
-        |r: &mut Rng| sv::f64::normalize([r.uniform(), r.uniform(), r.uniform(), r.uniform()]);
+    let unit = |r: &mut Rng| {
+        sv::f64::normalize([r.symmetric(), r.symmetric(), r.symmetric(), r.symmetric()])
+    };
     let a: Vec<[f64; 4]> = (0..n).map(|_| unit(&mut r)).collect();
     let b: Vec<[f64; 4]> = (0..n).map(|_| unit(&mut r)).collect();
     let p = (0..n)
-        .map(|_| [r.uniform(), r.uniform(), r.uniform()])
+        .map(|_| [r.symmetric(), r.symmetric(), r.symmetric()])
         .collect();
     let w = (0..n)
-        .map(|_| [r.uniform(), r.uniform(), r.uniform()])
+        .map(|_| [r.symmetric(), r.symmetric(), r.symmetric()])
         .collect();
     let m = b.iter().map(|q| sv::f64::to_rotation_matrix(*q)).collect();
-    let t = (0..n).map(|_| 0.5 + 0.5 * r.uniform()).collect();
+    let t = (0..n).map(|_| 0.5 + 0.5 * r.symmetric()).collect();
     Inputs { a, b, p, w, m, t }
 }
 

@@ -20,25 +20,22 @@ fn m4_to_vs<T: Copy>(m: [[T; 4]; 4]) -> [[T; 4]; 4] {
     out
 }
 
-struct Rng(u64);
+mod common;
+use common::Rng;
 
 impl Rng {
-    /// A uniform number in [-1, 1) (splitmix64).
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
     fn v(&mut self) -> [f64; 3] {
-        [self.next(), self.next(), self.next()]
+        [self.symmetric(), self.symmetric(), self.symmetric()]
     }
     fn q(&mut self) -> [f64; 4] {
-        [self.next(), self.next(), self.next(), self.next()]
+        [
+            self.symmetric(),
+            self.symmetric(),
+            self.symmetric(),
+            self.symmetric(),
+        ]
     }
-    fn unit(&mut self) -> [f64; 4] {
+    fn unit_quat(&mut self) -> [f64; 4] {
         sv::f64::normalize(self.q())
     }
 }
@@ -81,15 +78,15 @@ macro_rules! compare_layouts {
         let mut r = Rng($seed);
         for case in 0..2000 {
             let (a, b) = if case % 2 == 0 {
-                (r.unit(), r.unit())
+                (r.unit_quat(), r.unit_quat())
             } else {
                 (r.q(), r.q())
             };
             let (a, b) = (a.map(|x| x as $t), b.map(|x| x as $t));
             let (p, w) = (r.v().map(|x| x as $t), r.v().map(|x| x as $t));
-            let (h, t) = ((r.next() * 3.0) as $t, (r.next() * 2.0) as $t);
+            let (h, t) = ((r.symmetric() * 3.0) as $t, (r.symmetric() * 2.0) as $t);
             let (va, vb) = (to_vs(a), to_vs(b));
-            let m = s::to_rotation_matrix(r.unit().map(|x| x as $t));
+            let m = s::to_rotation_matrix(r.unit_quat().map(|x| x as $t));
             same!($bits, to_vs(s::mul(a, b)), v::mul(va, vb), "mul");
             same!($bits, to_vs(s::cross(a, b)), v::cross(va, vb), "cross");
             same!($bits, [s::dot(a, b)], [v::dot(va, vb)], "dot");

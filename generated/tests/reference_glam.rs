@@ -41,38 +41,12 @@ use std::f64::consts::PI;
 const N: usize = 2000;
 
 // ---------------------------------------------------------------------------------------------
-// Deterministic random numbers (splitmix64).
+// Deterministic random numbers (`common::Rng`, splitmix64) and this file's samplers.
 
-struct Rng(u64);
+mod common;
+use common::Rng;
 
 impl Rng {
-    fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in [a, b).
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.unit()
-    }
-
-    /// Log-uniform in [a, b), a > 0.
-    fn log_range(&mut self, a: f64, b: f64) -> f64 {
-        self.range(a.ln(), b.ln()).exp()
-    }
-
     /// Uniform on the unit sphere S².
     fn unit_vec3(&mut self) -> [f64; 3] {
         loop {
