@@ -266,3 +266,33 @@ fn a_million_steps_keep_the_norm() {
         "f32 drift {drift32:e}"
     );
 }
+
+/// ln ‖q‖ for ‖q‖ near 1, where `log` replaces the call ½ ln ‖q‖² by the series of
+/// ½ ln(1 + d) (d = ‖q‖² - 1, d² < ε): on quaternions (±1, 2^-k, 0, 0) whose ‖q‖² = 1 + 2^-2k
+/// is exact (2k up to the mantissa's bits), against ½ ln_1p(2^-2k), within 2 ulp, on both
+/// sides of the switch (d² = ε at k = 13 in f64, between k = 5 and 6 in f32).
+#[test]
+fn log_of_nearly_unit_quaternions_keeps_every_bit_of_ln_norm() {
+    for k in 8..=26 {
+        let x = pow2(-k);
+        let want = 0.5 * (x * x).ln_1p();
+        for q in [[1.0, x, 0.0, 0.0], [-1.0, 0.0, 0.0, x]] {
+            let got = s::log(q)[0];
+            assert!(
+                (got - want).abs() <= 2.0 * f64::EPSILON * want,
+                "log({q:?})[0] = {got:e}, ln|q| = {want:e}"
+            );
+        }
+    }
+    for k in 3..=11 {
+        let x = pow2_32(-k);
+        let want = (0.5 * ((x * x) as f64).ln_1p()) as f32;
+        for q in [[1.0, x, 0.0, 0.0], [-1.0, 0.0, 0.0, x]] {
+            let got = s32::log(q)[0];
+            assert!(
+                (got - want).abs() <= 2.0 * f32::EPSILON * want,
+                "f32 log({q:?})[0] = {got:e}, ln|q| = {want:e}"
+            );
+        }
+    }
+}
