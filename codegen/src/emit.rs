@@ -2,7 +2,8 @@
 //!
 //! Nodes used more than once are bound with `let` once (the CSE); nodes used once are written in
 //! place. A branch becomes `let (..) = if c { .. } else { .. };` and the nodes only one of its
-//! arms needs are computed inside that arm, so untaken work is not done.
+//! arms needs are computed inside that arm, so untaken work is not done; a function whose
+//! result is a branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
 use std::collections::{BTreeSet, HashMap};
 use std::fmt;
@@ -88,21 +89,99 @@ const MUL: u8 = 5;
 const UNARY: u8 = 6;
 const ATOM: u8 = 7;
 
-/// A `let` statement: the names it binds (`None` for `_`), its value and the whole statement.
+/// A `let` statement: the names it binds (`None` for `_`), its value and the whole statement;
+/// for a branch, its parts, to render it again as a tail whose values take another shape.
 #[derive(Clone)]
 struct Stmt {
     names: Vec<Option<Ident>>,
     rhs: TokenStream,
     tokens: TokenStream,
+    branch: Option<Box<BranchParts>>,
 }
 
-/// Statements ending in `let (a, b) = e;` whose value is `(a, b)` become statements ending in `e`.
-fn tail(mut stmts: Vec<Stmt>, exprs: &[TokenStream]) -> (Vec<TokenStream>, TokenStream) {
-    let value = if exprs.len() == 1 {
-        exprs[0].clone()
-    } else {
-        quote! { (#(#exprs),*) }
+/// A branch's condition and arms.
+#[derive(Clone)]
+struct BranchParts {
+    cond: TokenStream,
+    then: Arm,
+    els: Arm,
+}
+
+/// A branch arm: its statements and values, or the call of the function it was outlined to
+/// (which returns a tuple of its `n` values, or the one value).
+#[derive(Clone)]
+enum Arm {
+    Inline(Vec<Stmt>, Vec<TokenStream>),
+    Call(TokenStream, usize),
+}
+
+/// How a region's values are returned: as a tuple (or the one value), or as a function's
+/// result of type `Type` (`[a, b, c, d]` for a quaternion).
+#[derive(Clone, Copy)]
+enum Shape {
+    Tuple,
+    Result(Type),
+}
+
+impl Shape {
+    fn wrap(self, exprs: &[TokenStream]) -> TokenStream {
+        match self {
+            Shape::Tuple if exprs.len() == 1 => exprs[0].clone(),
+            Shape::Tuple => quote! { (#(#exprs),*) },
+            Shape::Result(ty) => result_tokens(ty, exprs),
+        }
+    }
+}
+
+/// A function's result of type `ty` from its component values, in order.
+pub fn result_tokens(ty: Type, exprs: &[TokenStream]) -> TokenStream {
+    match ty {
+        Type::Scalar | Type::Bool => exprs[0].clone(),
+        Type::Vec3 | Type::Row3 | Type::Quat => quote! { [#(#exprs),*] },
+        Type::Mat3 | Type::Mat4 => {
+            let n = if ty == Type::Mat3 { 3 } else { 4 };
+            let rows: Vec<TokenStream> = exprs.chunks(n).map(|r| quote! { [#(#r),*] }).collect();
+            quote! { [#(#rows),*] }
+        }
+    }
+}
+
+/// `if c { .. } else { .. }` with each arm's values in `shape`.
+fn render_branch(b: &BranchParts, shape: Shape) -> TokenStream {
+    let arm = |a: &Arm| match a {
+        Arm::Inline(stmts, exprs) => {
+            let (s, v) = tail(stmts.clone(), exprs, shape);
+            quote! { #(#s)* #v }
+        }
+        Arm::Call(call, _) if matches!(shape, Shape::Tuple) => call.clone(),
+        Arm::Call(call, n) => {
+            let parts: Vec<TokenStream> = (0..*n)
+                .map(|i| {
+                    let i = proc_macro2::Literal::usize_unsuffixed(i);
+                    quote! { values.#i }
+                })
+                .collect();
+            let v = if *n == 1 {
+                shape.wrap(&[quote! { values }])
+            } else {
+                shape.wrap(&parts)
+            };
+            quote! { let values = #call; #v }
+        }
     };
+    let (cond, then, els) = (&b.cond, arm(&b.then), arm(&b.els));
+    quote! { if #cond { #then } else { #els } }
+}
+
+/// The statements and the value of a region computing `exprs`, in `shape`. Statements ending in
+/// `let (a, b) = e;` whose value is `(a, b)` end in `e` instead (for a branch, with its arms'
+/// values in `shape`: a quaternion function that ends in a branch returns `[..]` from each arm,
+/// which the compiler's vectorizer handles better than a tuple assembled after the branch).
+fn tail(
+    mut stmts: Vec<Stmt>,
+    exprs: &[TokenStream],
+    shape: Shape,
+) -> (Vec<TokenStream>, TokenStream) {
     if let Some(last) = stmts.last() {
         let same = last.names.len() == exprs.len()
             && last
@@ -111,12 +190,18 @@ fn tail(mut stmts: Vec<Stmt>, exprs: &[TokenStream]) -> (Vec<TokenStream>, Token
                 .zip(exprs)
                 .all(|(n, e)| n.as_ref().is_some_and(|n| *n == e.to_string()));
         if same {
-            let rhs = last.rhs.clone();
+            let value = match &last.branch {
+                Some(b) => render_branch(b, shape),
+                None => shape.wrap(std::slice::from_ref(&last.rhs)),
+            };
             stmts.pop();
-            return (stmts.into_iter().map(|s| s.tokens).collect(), rhs);
+            return (stmts.into_iter().map(|s| s.tokens).collect(), value);
         }
     }
-    (stmts.into_iter().map(|s| s.tokens).collect(), value)
+    (
+        stmts.into_iter().map(|s| s.tokens).collect(),
+        shape.wrap(exprs),
+    )
 }
 
 /// The emitted body of a function.
@@ -127,6 +212,17 @@ pub struct Body {
     pub single: Option<(Vec<TokenStream>, TokenStream)>,
     pub ops: OpCount,
     pub funcs: BTreeSet<Func>,
+    head: Vec<TokenStream>,
+    body: Vec<Stmt>,
+}
+
+impl Body {
+    /// The statements and the value of the function's result of type `ty`, with a trailing
+    /// binding folded (a trailing branch returns the result from each arm).
+    pub fn result(&self, ty: Type) -> (Vec<TokenStream>, TokenStream) {
+        let (s, v) = tail(self.body.clone(), &self.exprs, Shape::Result(ty));
+        (self.head.iter().cloned().chain(s).collect(), v)
+    }
 }
 
 /// Emits the statements computing `outputs` from the parameters.
@@ -143,12 +239,13 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
     let head = em.destructure(outputs, params, layout);
     let (body, exprs, ops) = em.region(outputs);
     let single = (exprs.len() == 1).then(|| {
-        let (s, v) = tail(body.clone(), &exprs);
+        let (s, v) = tail(body.clone(), &exprs, Shape::Tuple);
         (head.iter().cloned().chain(s).collect(), v)
     });
     let stmts = head
-        .into_iter()
-        .chain(body.into_iter().map(|s| s.tokens))
+        .iter()
+        .cloned()
+        .chain(body.iter().map(|s| s.tokens.clone()))
         .collect();
     Body {
         stmts,
@@ -156,6 +253,8 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         single,
         ops,
         funcs: em.funcs,
+        head,
+        body,
     }
 }
 
@@ -413,24 +512,30 @@ impl Emitter<'_> {
                     } else {
                         quote! { (#(#pats),*) }
                     };
-                    let (ts, tv) = tail(ts, &te);
-                    let (es, ev) = tail(es, &ee);
-                    let then_code = if cold {
-                        let (item, call) = self.outline(&then, quote! { #(#ts)* #tv }, &saved);
+                    let then_arm = if cold {
+                        let (s, v) = tail(ts, &te, Shape::Tuple);
+                        let (item, call) = self.outline(&then, quote! { #(#s)* #v }, &saved);
                         stmts.push(Stmt {
                             tokens: item,
                             names: Vec::new(),
                             rhs: TokenStream::new(),
+                            branch: None,
                         });
-                        call
+                        Arm::Call(call, then.len())
                     } else {
-                        quote! { #(#ts)* #tv }
+                        Arm::Inline(ts, te)
                     };
-                    let rhs = quote! { if #c { #then_code } else { #(#es)* #ev } };
+                    let parts = BranchParts {
+                        cond: c,
+                        then: then_arm,
+                        els: Arm::Inline(es, ee),
+                    };
+                    let rhs = render_branch(&parts, Shape::Tuple);
                     stmts.push(Stmt {
                         tokens: quote! { let #pat = #rhs; },
                         names,
                         rhs,
+                        branch: Some(Box::new(parts)),
                     });
                 }
                 _ => {
@@ -441,6 +546,7 @@ impl Emitter<'_> {
                             tokens: quote! { let #name = #e; },
                             names: vec![Some(name.clone())],
                             rhs: e,
+                            branch: None,
                         });
                         self.names.insert(id, name);
                     }

@@ -99,18 +99,6 @@ fn ty_tokens(ty: Type, scalar: Scalar) -> TokenStream {
     }
 }
 
-fn result_tokens(ty: Type, exprs: &[TokenStream]) -> TokenStream {
-    match ty {
-        Type::Scalar | Type::Bool => exprs[0].clone(),
-        Type::Vec3 | Type::Row3 | Type::Quat => quote! { [#(#exprs),*] },
-        Type::Mat3 | Type::Mat4 => {
-            let n = if ty == Type::Mat3 { 3 } else { 4 };
-            let rows: Vec<TokenStream> = exprs.chunks(n).map(|r| quote! { [#(#r),*] }).collect();
-            quote! { [#(#rows),*] }
-        }
-    }
-}
-
 fn doc_attrs(lines: &[String]) -> TokenStream {
     let attrs = lines.iter().map(|l| {
         let text = if l.is_empty() {
@@ -200,10 +188,7 @@ pub fn generate_function(
         })
         .collect();
     let ret = ty_tokens(e.ret, scalar);
-    let (stmts, result) = match (&body.single, e.ret) {
-        (Some((s, v)), Type::Scalar | Type::Bool) => (s.clone(), v.clone()),
-        _ => (body.stmts.clone(), result_tokens(e.ret, &body.exprs)),
-    };
+    let (stmts, result) = body.result(e.ret);
     let mut doc = entry_doc(spec, e, layout, body.ops);
     let scalar_body = quote! { #(#stmts)* #result };
     let fn_body = match lane_form {
