@@ -134,7 +134,7 @@ impl Shape {
 }
 
 /// A function's result of type `ty` from its component values, in order.
-pub fn result_tokens(ty: Type, exprs: &[TokenStream]) -> TokenStream {
+fn result_tokens(ty: Type, exprs: &[TokenStream]) -> TokenStream {
     match ty {
         Type::Scalar | Type::Bool => exprs[0].clone(),
         Type::Vec3 | Type::Row3 | Type::Quat => quote! { [#(#exprs),*] },
