@@ -12,7 +12,7 @@ pub mod latex;
 use std::collections::BTreeSet;
 
 use proc_macro2::{Ident, Span, TokenStream};
-use quote::{format_ident, quote};
+use quote::{format_ident, quote, ToTokens};
 
 use quatspec_core::expand::{expand_entry, expand_with};
 use quatspec_core::layout::Layout;
@@ -283,6 +283,51 @@ pub fn generate_function(
     out
 }
 
+/// The f32 arc cosine, an inline kernel evaluated in f64 (see the file's head).
+const F32_KERNELS: &str = include_str!("kernels_f32.rs");
+
+/// Whether generated code of this scalar type takes `f` from [`F32_KERNELS`].
+fn is_kernel(f: Func, scalar: Scalar) -> bool {
+    scalar == Scalar::F32 && f == Func::Acos
+}
+
+/// The items of [`F32_KERNELS`] that `funcs` need, and the module `fallback` with the std/libm
+/// function they call (the f64 square root).
+fn f32_kernels(funcs: &BTreeSet<Func>, backend: MathBackend) -> Vec<TokenStream> {
+    let names: BTreeSet<&str> = funcs
+        .iter()
+        .filter(|f| is_kernel(**f, Scalar::F32))
+        .map(|f| f.name())
+        .collect();
+    if names.is_empty() {
+        return Vec::new();
+    }
+    let file = match syn::parse_file(F32_KERNELS) {
+        Ok(file) => file,
+        Err(e) => {
+            let msg = format!("quatspec-codegen: kernels_f32.rs does not parse: {e}");
+            return vec![quote! { compile_error!(#msg); }];
+        }
+    };
+    let mut items: Vec<TokenStream> = file
+        .items
+        .into_iter()
+        .filter(|item| {
+            matches!(item, syn::Item::Fn(f) if names.contains(f.sig.ident.to_string().as_str()))
+        })
+        .map(|item| item.into_token_stream())
+        .collect();
+    let sqrt = math_fn(Func::Sqrt, Scalar::F64, backend);
+    items.push(quote! {
+        /// What the kernels call.
+        mod fallback {
+            #sqrt
+        }
+    });
+    items
+}
+
+/// The std/libm function `f` of `scalar`.
 fn math_fn(f: Func, scalar: Scalar, backend: MathBackend) -> TokenStream {
     let t = scalar.ident();
     let name = format_ident!("{}", f.name());
@@ -408,14 +453,33 @@ pub fn generate_module(
             }
         }
     }
-    let math_fns: Vec<TokenStream> = funcs.iter().map(|f| math_fn(*f, scalar, backend)).collect();
+    let mut math_fns: Vec<TokenStream> = funcs
+        .iter()
+        .filter(|f| !is_kernel(**f, scalar))
+        .map(|f| math_fn(*f, scalar, backend))
+        .collect();
+    let kernels = if scalar == Scalar::F32 {
+        f32_kernels(&funcs, backend)
+    } else {
+        Vec::new()
+    };
+    let kernel_doc = if kernels.is_empty() {
+        ""
+    } else {
+        " acos is an inline kernel (`codegen/src/kernels_f32.rs`)."
+    };
+    math_fns.extend(kernels);
     let mut file_items = Vec::new();
     if !math_fns.is_empty() {
         let math_doc = match backend {
             MathBackend::CrateFeatures => {
-                " Float functions of generated code, from `std` or `libm`."
+                format!(" Float functions of generated code, from `std` or `libm`.{kernel_doc}")
             }
-            MathBackend::Std => " Float functions of generated code, from the standard library.",
+            MathBackend::Std => {
+                format!(
+                    " Float functions of generated code, from the standard library.{kernel_doc}"
+                )
+            }
         };
         file_items.push(quote! {
             #[doc = #math_doc]

@@ -14,7 +14,9 @@
 //! the spec, the layout's index map and its operation count.
 //!
 //! Features: `std` (default) takes float functions from the standard library; without it,
-//! `libm` provides them and the crate is `#![no_std]`.
+//! `libm` provides them and the crate is `#![no_std]`. One exception in either case: the `f32`
+//! arc cosine is an inline kernel of the generator, evaluated in `f64` (within 0.5 + 2^-7 ulp
+//! on every `f32`; `codegen/src/kernels_f32.rs`).
 
 #![cfg_attr(not(feature = "std"), no_std)]
 
