@@ -96,6 +96,9 @@ impl Node {
 pub struct Graph {
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
+    /// Per node, the number of function calls and branches on its longest path from the
+    /// inputs (a branch's arms included).
+    depth: Vec<u32>,
 }
 
 impl Graph {
@@ -124,9 +127,27 @@ impl Graph {
             return id;
         }
         let id = Id(self.nodes.len() as u32);
+        let below = n
+            .all_operands()
+            .iter()
+            .map(|o| self.depth[o.0 as usize])
+            .max();
+        let own = u32::from(matches!(n, Node::Call(..) | Node::Branch { .. }));
+        let depth = below.unwrap_or(0) + own;
+        self.depth.push(depth);
         self.nodes.push(n.clone());
         self.index.insert(n, id);
         id
+    }
+
+    /// Whether `c·x` should be formed rather than `c·y`, for a power of two c and factors x, y:
+    /// c goes with the factor behind fewer function calls and branches, so that the product by
+    /// c does not wait for the other (step's (h/4)·‖ω‖ rather than (‖ω‖/4)·h); between factors
+    /// behind as many, with the later-built one, so that 2xy is (2y)·x wherever it occurs and
+    /// the doubled factors are shared (rotate's 2s(v × p) and 2v × (v × p) share 2(v × p)).
+    fn scale_first(&self, x: Id, y: Id) -> bool {
+        let (dx, dy) = (self.depth[x.0 as usize], self.depth[y.0 as usize]);
+        dx < dy || (dx == dy && x > y)
     }
 
     /// Interns `n`, unless its commuted form `swapped` exists already: `a + b` and `b + a` are
@@ -295,12 +316,11 @@ impl Graph {
                 }
             }
         }
-        // (c·x)·y with c a power of two: c goes with the later-built factor, so that 2xy is
-        // (2y)·x wherever it occurs and the doubled factors are shared. Exact: scaling by a
-        // power of two does not round (unless it overflows).
+        // (c·x)·y with c a power of two: c goes with the factor `scale_first` picks. Exact:
+        // scaling by a power of two does not round (unless it overflows).
         if self.as_const(b).is_none() && self.split_pow2(b).is_none() {
             if let Some((c, x)) = self.split_pow2(a) {
-                if x < b {
+                if self.scale_first(b, x) {
                     let c = self.constant(c);
                     let cb = self.mul(c, b);
                     return self.mul(cb, x);
@@ -310,7 +330,7 @@ impl Graph {
         if self.as_const(a).is_none() && self.split_pow2(a).is_none() {
             if let Some((c, y)) = self.split_pow2(b) {
                 let c = self.constant(c);
-                return if y < a {
+                return if self.scale_first(a, y) {
                     let ca = self.mul(c, a);
                     self.mul(ca, y)
                 } else {
@@ -470,5 +490,89 @@ impl Graph {
             stack.extend(self.node(id).all_operands());
         }
         seen
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Some(x)` for a node `c·x` with c the constant `r`.
+    fn scaled(g: &Graph, id: Id, r: Rational) -> Option<Id> {
+        match g.node(id) {
+            Node::Mul(a, b) => [(*a, *b), (*b, *a)]
+                .into_iter()
+                .find(|(k, _)| g.as_const(*k) == Some(r))
+                .map(|(_, o)| o),
+            _ => None,
+        }
+    }
+
+    /// The factors of a product node.
+    fn factors(g: &Graph, id: Id) -> [Id; 2] {
+        match g.node(id) {
+            Node::Mul(a, b) => [*a, *b],
+            n => panic!("not a product: {n:?}"),
+        }
+    }
+
+    #[test]
+    fn a_power_of_two_goes_with_the_factor_behind_fewer_calls() {
+        let quarter = Rational::new(1, 4).unwrap();
+        // h ‖ω‖/4 in both orders of building: the quarter goes with h, not with the square root.
+        for h_first in [true, false] {
+            let mut g = Graph::new();
+            let (h, w) = if h_first {
+                (g.input(0, 0), g.input(1, 0))
+            } else {
+                let w = g.input(1, 0);
+                (g.input(0, 0), w)
+            };
+            let ww = g.mul(w, w);
+            let len = g.call(Func::Sqrt, vec![ww]);
+            let c = g.constant(quarter);
+            for product in [
+                {
+                    let ch = g.mul(c, h);
+                    g.mul(ch, len)
+                },
+                {
+                    let cl = g.mul(c, len);
+                    g.mul(h, cl)
+                },
+                {
+                    let cl = g.mul(c, len);
+                    g.mul(cl, h)
+                },
+            ] {
+                let [a, b] = factors(&g, product);
+                let scaled_h = [a, b]
+                    .into_iter()
+                    .any(|f| scaled(&g, f, quarter) == Some(h));
+                assert!(
+                    scaled_h,
+                    "{:?} * {:?} (h first: {h_first})",
+                    g.node(a),
+                    g.node(b)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn between_factors_behind_as_many_calls_a_power_of_two_goes_with_the_later_built() {
+        let two = Rational::int(2);
+        let mut g = Graph::new();
+        let x = g.input(0, 0);
+        let y = g.input(0, 1);
+        let c = g.constant(two);
+        let cx = g.mul(c, x);
+        let first = g.mul(cx, y);
+        let cy = g.mul(c, y);
+        let second = g.mul(x, cy);
+        // 2xy is one node, built as (2y)·x, whichever factor came scaled.
+        assert_eq!(first, second);
+        let [a, b] = factors(&g, first);
+        assert!([a, b].into_iter().any(|f| scaled(&g, f, two) == Some(y)));
     }
 }
