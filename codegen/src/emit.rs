@@ -146,17 +146,23 @@ fn result_tokens(ty: Type, exprs: &[TokenStream]) -> TokenStream {
     }
 }
 
-/// `if c { .. } else { .. }` with each arm's values in `shape`.
-fn render_branch(b: &BranchParts, shape: Shape) -> TokenStream {
+/// `if c { .. } else { .. }` with each arm's values in `shape`, in the order `order` (the
+/// indices of the branch's values: `0..n` for all of them as they come).
+fn render_branch(b: &BranchParts, shape: Shape, order: &[usize]) -> TokenStream {
+    let identity = order.iter().enumerate().all(|(k, &i)| k == i);
     let arm = |a: &Arm| match a {
         Arm::Inline(stmts, exprs) => {
-            let (s, v) = tail(stmts.clone(), exprs, shape);
+            let exprs: Vec<TokenStream> = order.iter().map(|&i| exprs[i].clone()).collect();
+            let (s, v) = tail(stmts.clone(), &exprs, shape);
             quote! { #(#s)* #v }
         }
-        Arm::Call(call, _) if matches!(shape, Shape::Tuple) => call.clone(),
+        Arm::Call(call, n) if identity && *n == order.len() && matches!(shape, Shape::Tuple) => {
+            call.clone()
+        }
         Arm::Call(call, n) => {
-            let parts: Vec<TokenStream> = (0..*n)
-                .map(|i| {
+            let parts: Vec<TokenStream> = order
+                .iter()
+                .map(|&i| {
                     let i = proc_macro2::Literal::usize_unsuffixed(i);
                     quote! { values.#i }
                 })
@@ -174,28 +180,42 @@ fn render_branch(b: &BranchParts, shape: Shape) -> TokenStream {
 }
 
 /// The statements and the value of a region computing `exprs`, in `shape`. Statements ending in
-/// `let (a, b) = e;` whose value is `(a, b)` end in `e` instead (for a branch, with its arms'
-/// values in `shape`: a quaternion function that ends in a branch returns `[..]` from each arm,
-/// which the compiler's vectorizer handles better than a tuple assembled after the branch).
+/// `let (a, b) = e;` whose value is `(a, b)` end in `e` instead; for a branch, also when the
+/// value takes the names in another order (the vs layout's `[x, y, z, s]` of a branch computing
+/// s first), with each arm's values in `shape` and that order: a quaternion function that ends
+/// in a branch returns `[..]` from each arm, which the compiler's vectorizer handles better
+/// than a tuple assembled after the branch.
 fn tail(
     mut stmts: Vec<Stmt>,
     exprs: &[TokenStream],
     shape: Shape,
 ) -> (Vec<TokenStream>, TokenStream) {
     if let Some(last) = stmts.last() {
-        let same = last.names.len() == exprs.len()
-            && last
-                .names
-                .iter()
-                .zip(exprs)
-                .all(|(n, e)| n.as_ref().is_some_and(|n| *n == e.to_string()));
-        if same {
+        // For each value, the index of the name of the last statement it is.
+        let order: Option<Vec<usize>> = exprs
+            .iter()
+            .map(|e| {
+                let e = e.to_string();
+                last.names
+                    .iter()
+                    .position(|n| n.as_ref().is_some_and(|n| *n == e))
+            })
+            .collect();
+        let order = order.filter(|o| {
+            let distinct: BTreeSet<usize> = o.iter().copied().collect();
+            o.len() == last.names.len() && distinct.len() == o.len()
+        });
+        if let Some(order) = order {
+            let identity = order.iter().enumerate().all(|(k, &i)| k == i);
             let value = match &last.branch {
-                Some(b) => render_branch(b, shape),
-                None => shape.wrap(std::slice::from_ref(&last.rhs)),
+                Some(b) => Some(render_branch(b, shape, &order)),
+                None if identity => Some(shape.wrap(std::slice::from_ref(&last.rhs))),
+                None => None,
             };
-            stmts.pop();
-            return (stmts.into_iter().map(|s| s.tokens).collect(), value);
+            if let Some(value) = value {
+                stmts.pop();
+                return (stmts.into_iter().map(|s| s.tokens).collect(), value);
+            }
         }
     }
     (
@@ -530,7 +550,8 @@ impl Emitter<'_> {
                         then: then_arm,
                         els: Arm::Inline(es, ee),
                     };
-                    let rhs = render_branch(&parts, Shape::Tuple);
+                    let order: Vec<usize> = (0..then.len()).collect();
+                    let rhs = render_branch(&parts, Shape::Tuple, &order);
                     stmts.push(Stmt {
                         tokens: quote! { let #pat = #rhs; },
                         names,

@@ -296,23 +296,39 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
 /// A function whose result is a branch's values returns them from each arm: from_rotation_matrix
 /// (four arms, nested) and normalize (an out-of-line arm) bind no tuple to assemble the result
 /// after the branch, which cost sv's f32 from_rotation_matrix 25 shuffles where the arrays take
-/// 17 (BENCHMARKS.md, 19). The functions still compile and run in the other tests.
+/// 17 (BENCHMARKS.md, 19); in the vs layout too, where the result takes the branch's values in
+/// another order. The functions still compile and run in the other tests.
 #[test]
 fn a_result_that_is_a_branch_is_returned_from_its_arms() {
     let dir = scratch("branch_tail");
     // Arms returning `[..]`: four inline ones; normalize's two, one of them the call.
-    for (function, arms) in [("from_rotation_matrix", 4), ("normalize", 2)] {
+    for (function, arms, layout) in [
+        ("from_rotation_matrix", 4, "sv"),
+        ("normalize", 2, "sv"),
+        ("from_rotation_matrix", 4, "vs"),
+        ("normalize", 2, "vs"),
+    ] {
         let src = emit(
             &dir,
             "tail.rs",
-            &["--layout", "sv", "--scalar", "f32", "--functions", function],
+            &[
+                "--layout",
+                layout,
+                "--scalar",
+                "f32",
+                "--functions",
+                function,
+            ],
         );
         let start = src
             .find(&format!("pub fn {function}("))
             .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
         let body = &src[start..];
         let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
-        assert!(!body.contains("let ("), "{function} binds a tuple:\n{body}");
+        assert!(
+            !body.contains("let ("),
+            "{layout} {function} binds a tuple:\n{body}"
+        );
         let returned = body
             .lines()
             .map(str::trim)
@@ -320,7 +336,7 @@ fn a_result_that_is_a_branch_is_returned_from_its_arms() {
             .count();
         assert_eq!(
             returned, arms,
-            "{function} should return an array from each of its {arms} arms:\n{body}"
+            "{layout} {function} should return an array from each of its {arms} arms:\n{body}"
         );
         compile(&dir, "tail.rs", "lib");
     }
