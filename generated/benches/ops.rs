@@ -4,14 +4,23 @@
 //! per 1024; ratios between rows of a group are what matters). `throughput_1m` runs plain loops
 //! over slices of 1,000,000 quaternions. `python3 generated/benches/ratios.py` turns the results
 //! in `target/criterion` into the ratio table of BENCHMARKS.md.
+//!
+//! With `QUATSPEC_INTERLEAVED` set (to `all`, or to a comma-separated list of groups), the same
+//! contenders run without criterion, interleaved: in each of 12 rounds every contender of a group
+//! is timed in turn (five timings of about 2 ms), and each keeps its fastest time per element.
+//! On a shared host whose speed drifts, criterion measures one contender after the other and a
+//! drift between them moves their ratio; interleaving spreads every contender over the whole
+//! measurement, and the minimum keeps what other work did not slow. The results go to
+//! `target/interleaved` in criterion's layout: `python3 generated/benches/ratios.py
+//! target/interleaved`.
 
 // `ours!` writes a one-operand tuple as `(a)`.
 #![allow(unused_parens)]
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
+use criterion::{Criterion, Throughput};
 use glam::{DMat3, DQuat, DVec3, Mat3, Quat, Vec3};
 use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
 use quatspec::{sv, vs};
@@ -152,24 +161,123 @@ fn forms(x: &Inputs) -> Forms {
     }
 }
 
-/// Times `f` on every input of `inputs`, writing into a buffer so no result is optimized away.
-/// Every contender gets its inputs the same way: one slice of tuples holding just the operands
-/// of the operation, read through an opaque reference (no bounds checks, no hoisting or
-/// vectorizing across elements), and one store of the result.
-fn run<I: Copy, O: Copy + Default>(
-    g: &mut BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    name: &str,
-    inputs: &[I],
-    f: impl Fn(I) -> O,
-) {
-    let mut out = vec![O::default(); inputs.len()];
-    g.bench_function(name, |b| {
-        b.iter(|| {
-            for (o, x) in out.iter_mut().zip(inputs) {
-                *o = f(*black_box(x));
+/// One group's contenders, each a pass over its inputs, and how criterion measures them.
+struct Group<'a> {
+    name: &'static str,
+    elements: u64,
+    warm_up: Duration,
+    measurement: Duration,
+    samples: usize,
+    contenders: Vec<(String, Box<dyn FnMut() + 'a>)>,
+}
+
+impl<'a> Group<'a> {
+    fn add(&mut self, name: &str, pass: impl FnMut() + 'a) {
+        self.contenders.push((name.to_string(), Box::new(pass)));
+    }
+
+    /// Measures the contenders: with criterion, or interleaved (see the file's head).
+    fn finish(self, c: &mut Criterion) {
+        match std::env::var("QUATSPEC_INTERLEAVED") {
+            Ok(groups) => {
+                if groups == "all" || groups.split(',').any(|g| g == self.name) {
+                    interleaved(self);
+                }
             }
-            black_box(&mut out);
+            Err(_) => {
+                let mut g = c.benchmark_group(self.name);
+                g.throughput(Throughput::Elements(self.elements));
+                g.warm_up_time(self.warm_up);
+                g.measurement_time(self.measurement);
+                g.sample_size(self.samples);
+                for (name, mut pass) in self.contenders {
+                    g.bench_function(name, |b| b.iter(&mut pass));
+                }
+                g.finish();
+            }
+        }
+    }
+}
+
+/// Rounds of the interleaved measurement, timings per contender and round, and the length of
+/// one timing.
+const ROUNDS: usize = 12;
+const TIMINGS: usize = 5;
+const TIMING: Duration = Duration::from_millis(2);
+
+/// The interleaved measurement of a group: the fastest time of each contender's pass, written
+/// as `<target>/interleaved/<group>/<contender>/new/estimates.json` (`{"min": {"point_estimate":
+/// ns}}`, ns per pass as criterion's estimates are) and printed.
+fn interleaved(mut g: Group<'_>) {
+    // Passes per timing, so that one timing takes about TIMING.
+    let passes: Vec<u32> = g
+        .contenders
+        .iter_mut()
+        .map(|(_, pass)| {
+            pass();
+            let start = Instant::now();
+            let mut n = 0u32;
+            while start.elapsed() < TIMING / 4 {
+                pass();
+                n += 1;
+            }
+            (n * 4).max(1)
         })
+        .collect();
+    let mut best = vec![f64::INFINITY; g.contenders.len()];
+    for _ in 0..ROUNDS {
+        for (k, (_, pass)) in g.contenders.iter_mut().enumerate() {
+            for _ in 0..TIMINGS {
+                let start = Instant::now();
+                for _ in 0..passes[k] {
+                    pass();
+                }
+                let ns = start.elapsed().as_secs_f64() * 1e9 / passes[k] as f64;
+                best[k] = best[k].min(ns);
+            }
+        }
+    }
+    // The bench runs as <target>/release/deps/ops-<hash>.
+    let target = std::env::current_exe()
+        .ok()
+        .and_then(|exe| exe.ancestors().nth(3).map(|t| t.to_path_buf()))
+        .unwrap_or_else(|| "target".into());
+    for ((name, _), ns) in g.contenders.iter().zip(&best) {
+        let dir = target
+            .join("interleaved")
+            .join(g.name)
+            .join(name.replace('/', "_"))
+            .join("new");
+        let json = format!("{{\"min\": {{\"point_estimate\": {ns}}}}}\n");
+        if let Err(e) = std::fs::create_dir_all(&dir)
+            .and_then(|()| std::fs::write(dir.join("estimates.json"), json))
+        {
+            eprintln!("{}: {e}", dir.display());
+        }
+        let per = ns / g.elements as f64;
+        println!(
+            "{}/{name}: {per:.3} ns per element (fastest of {ROUNDS} rounds)",
+            g.name
+        );
+    }
+}
+
+/// Adds to `g` the pass of `f` over every input of `inputs`, writing into a buffer so no result
+/// is optimized away. Every contender gets its inputs the same way: one slice of tuples holding
+/// just the operands of the operation, read through an opaque reference (no bounds checks, no
+/// hoisting or vectorizing across elements), and one store of the result.
+fn run<'a, I: Copy, O: Copy + Default + 'a>(
+    g: &mut Group<'a>,
+    name: &str,
+    inputs: impl AsRef<[I]> + 'a,
+    f: impl Fn(I) -> O + 'a,
+) {
+    let mut out = vec![O::default(); inputs.as_ref().len()];
+    g.add(name, move || {
+        for (o, x) in out.iter_mut().zip(inputs.as_ref()) {
+            *o = f(*black_box(x));
+        }
+        black_box(&mut out);
     });
 }
 
@@ -178,16 +286,17 @@ fn take<I>(f: impl Fn(usize) -> I) -> Vec<I> {
     (0..N).map(f).collect()
 }
 
-fn group<'a>(
-    c: &'a mut Criterion,
-    name: &str,
-) -> BenchmarkGroup<'a, criterion::measurement::WallTime> {
-    let mut g = c.benchmark_group(name);
-    g.throughput(Throughput::Elements(N as u64));
-    g.warm_up_time(Duration::from_millis(500));
-    g.measurement_time(Duration::from_millis(1500));
-    g.sample_size(30);
-    g
+/// A group of the per-operation benchmarks: 1024 elements per pass, 30 samples in 1.5 s after
+/// 0.5 s of warm-up per contender under criterion.
+fn group<'a>(name: &'static str) -> Group<'a> {
+    Group {
+        name,
+        elements: N as u64,
+        warm_up: Duration::from_millis(500),
+        measurement: Duration::from_millis(1500),
+        samples: 30,
+        contenders: Vec::new(),
+    }
 }
 
 /// The four generated modules on one operation: `[a, p]` names the operands it takes (of a, b,
@@ -209,7 +318,7 @@ macro_rules! ours {
             let _ = (&$a, &$b, &$p, &$w, &$mm, &$t);
             ($($u),*)
         });
-        run(&mut $g, $name, &inputs, |($($u),*)| $body);
+        run(&mut $g, $name, inputs, |($($u),*)| $body);
     }};
 }
 
@@ -232,37 +341,37 @@ fn bench_ops(c: &mut Criterion) {
     let awt64 = take(|i| (da[i], dw[i], x.t64[i]));
     let awtn = take(|i| (na[i], nw[i], x.t64[i]));
 
-    let mut g = group(c, "mul");
+    let mut g = group("mul");
     ours!(g, x, [a, b], |m, a, b, p, w, mm, t| m::mul(a, b));
     run(&mut g, "glam_f32", &ab32, |(a, b)| a * b);
     run(&mut g, "glam_f64", &ab64, |(a, b)| a * b);
     run(&mut g, "nalgebra_f64", &abn, |(a, b)| a * b);
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "rotate");
+    let mut g = group("rotate");
     ours!(g, x, [a, p], |m, a, b, p, w, mm, t| m::rotate(a, p));
     run(&mut g, "glam_f32", &ap32, |(a, p)| a * p);
     run(&mut g, "glam_f64", &ap64, |(a, p)| a * p);
     run(&mut g, "nalgebra_f64", &apn, |(a, p)| a * p);
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "rotate_inverse");
+    let mut g = group("rotate_inverse");
     ours!(g, x, [a, p], |m, a, b, p, w, mm, t| m::rotate_inverse(a, p));
     run(&mut g, "glam_f32", &ap32, |(a, p)| a.conjugate() * p);
     run(&mut g, "glam_f64", &ap64, |(a, p)| a.conjugate() * p);
     run(&mut g, "nalgebra_f64", &apn, |(a, p)| {
         a.inverse_transform_vector(&p)
     });
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "to_rotation_matrix");
+    let mut g = group("to_rotation_matrix");
     ours!(g, x, [a], |m, a, b, p, w, mm, t| m::to_rotation_matrix(a));
     run(&mut g, "glam_f32", ga, Mat3::from_quat);
     run(&mut g, "glam_f64", da, DMat3::from_quat);
     run(&mut g, "nalgebra_f64", na, |a| a.to_rotation_matrix());
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "from_rotation_matrix");
+    let mut g = group("from_rotation_matrix");
     ours!(g, x, [mm], |m, a, b, p, w, mm, t| m::from_rotation_matrix(
         mm
     ));
@@ -271,35 +380,35 @@ fn bench_ops(c: &mut Criterion) {
     run(&mut g, "nalgebra_f64", nm, |m| {
         UnitQuaternion::from_rotation_matrix(&m)
     });
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "normalize");
+    let mut g = group("normalize");
     ours!(g, x, [a], |m, a, b, p, w, mm, t| m::normalize(a));
     run(&mut g, "glam_f32", ga, |a| a.normalize());
     run(&mut g, "glam_f64", da, |a| a.normalize());
     run(&mut g, "nalgebra_f64", na, |a| {
         UnitQuaternion::new_normalize(*a.quaternion())
     });
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "slerp_shortest");
+    let mut g = group("slerp_shortest");
     ours!(g, x, [a, b, t], |m, a, b, p, w, mm, t| m::slerp_shortest(
         a, b, t
     ));
     run(&mut g, "glam_f32", &abt32, |(a, b, t)| a.slerp(b, t));
     run(&mut g, "glam_f64", &abt64, |(a, b, t)| a.slerp(b, t));
     run(&mut g, "nalgebra_f64", &abtn, |(a, b, t)| a.slerp(&b, t));
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "from_rotation_vector");
+    let mut g = group("from_rotation_vector");
     ours!(g, x, [p], |m, a, b, p, w, mm, t| m::from_rotation_vector(p));
     run(&mut g, "glam_f32", gp, Quat::from_scaled_axis);
     run(&mut g, "glam_f64", dp, DQuat::from_scaled_axis);
     run(&mut g, "nalgebra_f64", np, UnitQuaternion::from_scaled_axis);
-    g.finish();
+    g.finish(c);
 
     // A step of the ODE q̇ = ½ (0, ω) q: glam and nalgebra build the increment from ω h.
-    let mut g = group(c, "step");
+    let mut g = group("step");
     ours!(g, x, [a, w, t], |m, a, b, p, w, mm, t| m::step(a, w, t));
     run(&mut g, "glam_f32", &awt32, |(a, w, t)| {
         Quat::from_scaled_axis(w * t) * a
@@ -310,9 +419,9 @@ fn bench_ops(c: &mut Criterion) {
     run(&mut g, "nalgebra_f64", &awtn, |(a, w, t)| {
         UnitQuaternion::from_scaled_axis(w * t) * a
     });
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "integrate");
+    let mut g = group("integrate");
     ours!(g, x, [a, w, t], |m, a, b, p, w, mm, t| m::integrate(
         a, w, t
     ));
@@ -325,18 +434,18 @@ fn bench_ops(c: &mut Criterion) {
     run(&mut g, "nalgebra_f64", &awtn, |(a, w, t)| {
         UnitQuaternion::from_scaled_axis(w * t) * a
     });
-    g.finish();
+    g.finish(c);
 
     // glam has no quaternion exp or log.
-    let mut g = group(c, "exp");
+    let mut g = group("exp");
     ours!(g, x, [a], |m, a, b, p, w, mm, t| m::exp(a));
     run(&mut g, "nalgebra_f64", na, |a| a.quaternion().exp());
-    g.finish();
+    g.finish(c);
 
-    let mut g = group(c, "log");
+    let mut g = group("log");
     ours!(g, x, [a], |m, a, b, p, w, mm, t| m::log(a));
     run(&mut g, "nalgebra_f64", na, |a| a.quaternion().ln());
-    g.finish();
+    g.finish(c);
 }
 
 const BIG: usize = 1_000_000;
@@ -349,66 +458,66 @@ fn bench_throughput(c: &mut Criterion) {
     let ga: Vec<Quat> = a32.iter().map(|q| Quat::from_array(*q)).collect();
     let gb: Vec<Quat> = b32.iter().map(|q| Quat::from_array(*q)).collect();
     let gp: Vec<Vec3> = p32.iter().map(|v| Vec3::from_array(*v)).collect();
-    let mut out_q = vec![[0.0f32; 4]; BIG];
-    let mut out_v = vec![[0.0f32; 3]; BIG];
-    let mut out_g = vec![Quat::IDENTITY; BIG];
-    let mut out_gv = vec![Vec3::ZERO; BIG];
-
-    let mut g = c.benchmark_group("throughput_1m");
-    g.throughput(Throughput::Elements(BIG as u64));
-    g.warm_up_time(Duration::from_millis(300));
-    g.measurement_time(Duration::from_secs(2));
-    g.sample_size(10);
-    g.bench_function("mul/vs_f32", |b| {
-        b.iter(|| {
-            for ((o, a), b) in out_q.iter_mut().zip(&a32).zip(&b32) {
-                *o = vs::f32::mul(*a, *b);
-            }
-            black_box(&out_q);
-        })
+    let mut g = Group {
+        name: "throughput_1m",
+        elements: BIG as u64,
+        warm_up: Duration::from_millis(300),
+        measurement: Duration::from_secs(2),
+        samples: 10,
+        contenders: Vec::new(),
+    };
+    // Plain loops, which the compiler may vectorize; each contender with its own output.
+    let (a32, b32, p32, ga, gb, gp) = (&a32, &b32, &p32, &ga, &gb, &gp);
+    let mut out = vec![[0.0f32; 4]; BIG];
+    g.add("mul/vs_f32", move || {
+        for ((o, a), b) in out.iter_mut().zip(a32).zip(b32) {
+            *o = vs::f32::mul(*a, *b);
+        }
+        black_box(&out);
     });
-    g.bench_function("mul/glam_f32", |b| {
-        b.iter(|| {
-            for ((o, a), b) in out_g.iter_mut().zip(&ga).zip(&gb) {
-                *o = *a * *b;
-            }
-            black_box(&out_g);
-        })
+    let mut out = vec![Quat::IDENTITY; BIG];
+    g.add("mul/glam_f32", move || {
+        for ((o, a), b) in out.iter_mut().zip(ga).zip(gb) {
+            *o = *a * *b;
+        }
+        black_box(&out);
     });
-    g.bench_function("rotate/vs_f32", |b| {
-        b.iter(|| {
-            for ((o, a), p) in out_v.iter_mut().zip(&a32).zip(&p32) {
-                *o = vs::f32::rotate(*a, *p);
-            }
-            black_box(&out_v);
-        })
+    let mut out = vec![[0.0f32; 3]; BIG];
+    g.add("rotate/vs_f32", move || {
+        for ((o, a), p) in out.iter_mut().zip(a32).zip(p32) {
+            *o = vs::f32::rotate(*a, *p);
+        }
+        black_box(&out);
     });
-    g.bench_function("rotate/glam_f32", |b| {
-        b.iter(|| {
-            for ((o, a), p) in out_gv.iter_mut().zip(&ga).zip(&gp) {
-                *o = *a * *p;
-            }
-            black_box(&out_gv);
-        })
+    let mut out = vec![Vec3::ZERO; BIG];
+    g.add("rotate/glam_f32", move || {
+        for ((o, a), p) in out.iter_mut().zip(ga).zip(gp) {
+            *o = *a * *p;
+        }
+        black_box(&out);
     });
-    g.bench_function("normalize/vs_f32", |b| {
-        b.iter(|| {
-            for (o, a) in out_q.iter_mut().zip(&a32) {
-                *o = vs::f32::normalize(*a);
-            }
-            black_box(&out_q);
-        })
+    let mut out = vec![[0.0f32; 4]; BIG];
+    g.add("normalize/vs_f32", move || {
+        for (o, a) in out.iter_mut().zip(a32) {
+            *o = vs::f32::normalize(*a);
+        }
+        black_box(&out);
     });
-    g.bench_function("normalize/glam_f32", |b| {
-        b.iter(|| {
-            for (o, a) in out_g.iter_mut().zip(&ga) {
-                *o = a.normalize();
-            }
-            black_box(&out_g);
-        })
+    let mut out = vec![Quat::IDENTITY; BIG];
+    g.add("normalize/glam_f32", move || {
+        for (o, a) in out.iter_mut().zip(ga) {
+            *o = a.normalize();
+        }
+        black_box(&out);
     });
-    g.finish();
+    g.finish(c);
 }
 
-criterion_group!(benches, bench_ops, bench_throughput);
-criterion_main!(benches);
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    bench_ops(&mut c);
+    bench_throughput(&mut c);
+    if std::env::var_os("QUATSPEC_INTERLEAVED").is_none() {
+        c.final_summary();
+    }
+}

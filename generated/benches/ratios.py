@@ -3,6 +3,10 @@
 
 Ratio = our median time / the fastest peer's median time in the same run: for f64 the faster of glam DQuat
 and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat. <= 1.00 meets the goal.
+
+`python3 generated/benches/ratios.py target/interleaved`: the same table from the interleaved
+measurement (`QUATSPEC_INTERLEAVED=all cargo bench -p quatspec --bench ops`), which records
+each contender's fastest time instead of criterion's median.
 """
 import json
 import pathlib
@@ -16,7 +20,9 @@ def mean_ns(path):
     if not est.exists():
         return None
     # The median: on a shared machine a few samples slowed by other work would move the mean.
-    return json.loads(est.read_text())["median"]["point_estimate"]
+    # The interleaved measurement writes its minimum instead.
+    e = json.loads(est.read_text())
+    return (e["median"] if "median" in e else e["min"])["point_estimate"]
 
 
 OPS = ["mul", "rotate", "rotate_inverse", "to_rotation_matrix", "from_rotation_matrix",
