@@ -6,8 +6,9 @@
 //! in `target/criterion` into the ratio table of BENCHMARKS.md.
 //!
 //! With `QUATSPEC_INTERLEAVED` set (to `all`, or to a comma-separated list of groups), the same
-//! contenders run without criterion, interleaved: in each of 12 rounds every contender of a group
-//! is timed in turn (five timings of about 2 ms), and each keeps its fastest time per element.
+//! contenders run without criterion, interleaved: in each of at least 12 rounds, spread over 3 s
+//! or more per group, every contender of the group is timed in turn (five timings of about
+//! 2 ms), and each keeps its fastest time per element.
 //! On a shared host whose speed drifts, criterion measures one contender after the other and a
 //! drift between them moves their ratio; interleaving spreads every contender over the whole
 //! measurement, and the minimum keeps what other work did not slow. The results go to
@@ -199,9 +200,11 @@ impl<'a> Group<'a> {
     }
 }
 
-/// Rounds of the interleaved measurement, timings per contender and round, and the length of
-/// one timing.
+/// Rounds of the interleaved measurement (at least; more until the group has taken
+/// SPREAD, so that a burst of other work on the host does not cover all of them), timings per
+/// contender and round, and the length of one timing.
 const ROUNDS: usize = 12;
+const SPREAD: Duration = Duration::from_secs(3);
 const TIMINGS: usize = 5;
 const TIMING: Duration = Duration::from_millis(2);
 
@@ -225,7 +228,10 @@ fn interleaved(mut g: Group<'_>) {
         })
         .collect();
     let mut best = vec![f64::INFINITY; g.contenders.len()];
-    for _ in 0..ROUNDS {
+    let start = Instant::now();
+    let mut rounds = 0;
+    while rounds < ROUNDS || start.elapsed() < SPREAD {
+        rounds += 1;
         for (k, (_, pass)) in g.contenders.iter_mut().enumerate() {
             for _ in 0..TIMINGS {
                 let start = Instant::now();
@@ -256,7 +262,7 @@ fn interleaved(mut g: Group<'_>) {
         }
         let per = ns / g.elements as f64;
         println!(
-            "{}/{name}: {per:.3} ns per element (fastest of {ROUNDS} rounds)",
+            "{}/{name}: {per:.3} ns per element (fastest of {rounds} rounds)",
             g.name
         );
     }
