@@ -300,6 +300,17 @@ fn collect_idents(ts: &TokenStream, f: &mut impl FnMut(&Ident)) {
     }
 }
 
+/// Whether generated code calls `f` in the math library, rather than computing it in a few
+/// instructions (sqrt, abs, min, max). The f32 acos is an inline kernel, but a long computation
+/// that everything after it waits for all the same.
+fn is_library_call(f: Func) -> bool {
+    match f {
+        Func::Sin | Func::Cos | Func::Exp | Func::Ln | Func::Acos => true,
+        Func::Atan | Func::Atan2 | Func::Powf => true,
+        Func::Sqrt | Func::Abs | Func::Min | Func::Max => false,
+    }
+}
+
 fn ident(s: &str) -> Ident {
     Ident::new(s, Span::call_site())
 }
@@ -482,6 +493,32 @@ impl Emitter<'_> {
         let mut done: BTreeSet<Id> = BTreeSet::new();
         for &r in roots {
             self.topo(r, &in_s, &extra, &mut done, &mut topo);
+        }
+        // Then the work that waits for fewer library calls (sin, exp, ...) first: a node's
+        // level is the number of calls on its longest path from the inputs, and the stable
+        // sort by level keeps the order topological (an operand's level is at most its
+        // user's, and equal levels keep their order). Every float register is caller-saved,
+        // so the compiler keeps the code on each side of a call where it is written: the
+        // n + z of from_rotation_vector's sin(n/2)/(n + z), written inside the expression
+        // after the sincos, was added after it, on the way to the division (BENCHMARKS.md,
+        // 26). The operands of a node at a higher level than theirs are bound by name, so
+        // that they are computed before the call instead of inside the expression after it.
+        let mut levels: HashMap<Id, u32> = HashMap::new();
+        for &id in &topo {
+            self.level(id, &in_s, &extra, &mut levels);
+        }
+        if levels.values().any(|&l| l > 0) {
+            for &id in &topo {
+                let mut operands = self.g.node(id).eager_operands();
+                operands.extend(extra.get(&id).into_iter().flatten());
+                for o in operands {
+                    let below = levels.get(&o).is_some_and(|&l| l < levels[&id]);
+                    if below && !self.g.node(o).is_leaf() && !self.is_constant(o) {
+                        force.insert(o);
+                    }
+                }
+            }
+            topo.sort_by_key(|id| levels[id]);
         }
 
         let mut stmts = Vec::new();
@@ -673,6 +710,57 @@ impl Emitter<'_> {
             stack.extend(self.g.node(id).eager_operands());
         }
         seen
+    }
+
+    /// The number of library calls on the longest path to `id` within the region `in_s`
+    /// (nodes bound before it count 0); a branch whose arms call one counts as a call. Its
+    /// operands' levels are in `levels` (the region's topological order).
+    fn level(
+        &self,
+        id: Id,
+        in_s: &HashMap<Id, usize>,
+        extra: &HashMap<Id, Vec<Id>>,
+        levels: &mut HashMap<Id, u32>,
+    ) -> u32 {
+        let node = self.g.node(id);
+        let mut operands = node.eager_operands();
+        operands.extend(extra.get(&id).into_iter().flatten());
+        let below = operands
+            .iter()
+            .filter_map(|o| levels.get(o))
+            .max()
+            .copied()
+            .unwrap_or(0);
+        let calls = match node {
+            Node::Call(f, _) => is_library_call(*f),
+            Node::Branch { then, els, .. } => {
+                let mut arms = then.clone();
+                arms.extend(els);
+                self.calls_within(&arms, in_s)
+            }
+            _ => false,
+        };
+        let l = below + u32::from(calls);
+        levels.insert(id, l);
+        l
+    }
+
+    /// Whether computing `roots` (outside the region `in_s` and the names bound) calls a
+    /// library function.
+    fn calls_within(&self, roots: &[Id], in_s: &HashMap<Id, usize>) -> bool {
+        let mut seen = BTreeSet::new();
+        let mut stack: Vec<Id> = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if self.bound(id) || in_s.contains_key(&id) || !seen.insert(id) {
+                continue;
+            }
+            let node = self.g.node(id);
+            if matches!(node, Node::Call(f, _) if is_library_call(*f)) {
+                return true;
+            }
+            stack.extend(node.all_operands());
+        }
+        false
     }
 
     fn topo(

@@ -513,3 +513,78 @@ fn errors_are_reported_not_panicked() {
     assert!(out.status.success());
     assert!(text(&out.stdout).contains("quatspec-gen emit --layout sv|vs"));
 }
+
+/// The identifiers of a line of Rust, in order.
+fn identifiers(line: &str) -> Vec<&str> {
+    line.split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .filter(|w| w.starts_with(|c: char| c.is_alphabetic() || c == '_'))
+        .collect()
+}
+
+/// Work that waits for no library call is emitted before the first call: every float register
+/// is caller-saved, so the compiler keeps code on its side of a call, and from_rotation_vector's
+/// n + z written in the expression after the sincos was added after it, on the way to the
+/// division (BENCHMARKS.md, 26). Checked on f64 bodies (the f32 ones end in lane forms) that
+/// are one region (log's out-of-line arm has calls of its own, emitted before the hot path):
+/// after the first line with a call, every one-line `let` calls the library or reads a name
+/// bound by such a line.
+#[test]
+fn work_that_waits_for_no_call_comes_before_the_first() {
+    let dir = scratch("call_order");
+    let functions = [
+        "from_rotation_vector",
+        "exp",
+        "step",
+        "integrate",
+        "slerp_shortest",
+    ];
+    let src = emit(
+        &dir,
+        "order.rs",
+        &[
+            "--layout",
+            "sv",
+            "--scalar",
+            "f64",
+            "--functions",
+            &functions.join(","),
+        ],
+    );
+    let calls = [
+        "math::sin(",
+        "math::cos(",
+        "math::exp(",
+        "math::ln(",
+        "math::acos(",
+        "math::atan(",
+        "math::atan2(",
+        "math::powf(",
+    ];
+    for function in functions {
+        let start = src
+            .find(&format!("\npub fn {function}("))
+            .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
+        let body = &src[start..];
+        let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
+        let mut waiting: Vec<&str> = Vec::new();
+        let mut seen_call = false;
+        for line in body.lines().map(str::trim) {
+            let calls_here = calls.iter().any(|c| line.contains(c));
+            seen_call |= calls_here;
+            let Some(rest) = line.strip_prefix("let ") else {
+                continue;
+            };
+            if !seen_call || !line.ends_with(';') {
+                continue;
+            }
+            let (name, value) = rest.split_once(" = ").unwrap_or((rest, ""));
+            let waits = calls_here || identifiers(value).iter().any(|w| waiting.contains(w));
+            assert!(
+                waits,
+                "{function}: `{line}` waits for no call but comes after one:\n{body}"
+            );
+            waiting.push(name.trim());
+        }
+        assert!(seen_call, "{function} calls no library function:\n{body}");
+    }
+}
