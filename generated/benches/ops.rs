@@ -179,6 +179,9 @@ impl<'a> Group<'a> {
 
     /// Measures the contenders: with criterion, or interleaved (see the file's head).
     fn finish(self, c: &mut Criterion) {
+        if let Ok(mut names) = GROUPS.lock() {
+            names.push(self.name);
+        }
         match std::env::var("QUATSPEC_INTERLEAVED") {
             Ok(groups) => {
                 if groups == "all" || groups.split(',').any(|g| g == self.name) {
@@ -519,11 +522,26 @@ fn bench_throughput(c: &mut Criterion) {
     g.finish(c);
 }
 
+/// The names of the groups, as they are measured (for the interleaved mode's check of its list).
+static GROUPS: std::sync::Mutex<Vec<&'static str>> = std::sync::Mutex::new(Vec::new());
+
 fn main() {
     let mut c = Criterion::default().configure_from_args();
     bench_ops(&mut c);
     bench_throughput(&mut c);
-    if std::env::var_os("QUATSPEC_INTERLEAVED").is_none() {
-        c.final_summary();
+    match std::env::var("QUATSPEC_INTERLEAVED") {
+        Err(_) => c.final_summary(),
+        Ok(list) if list != "all" => {
+            // A name that is no group measured nothing: say so, since ratios.py would show
+            // what an earlier run left in target/interleaved.
+            let known = GROUPS.lock().map(|g| g.clone()).unwrap_or_default();
+            for name in list.split(',').filter(|n| !known.contains(n)) {
+                eprintln!(
+                    "QUATSPEC_INTERLEAVED: no group `{name}` (the groups: all, {})",
+                    known.join(", ")
+                );
+            }
+        }
+        Ok(_) => {}
     }
 }
