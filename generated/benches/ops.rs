@@ -13,7 +13,8 @@
 //! drift between them moves their ratio; interleaving spreads every contender over the whole
 //! measurement, and the minimum keeps what other work did not slow. The results go to
 //! `target/interleaved` in criterion's layout: `python3 generated/benches/ratios.py
-//! target/interleaved`.
+//! target/interleaved`. Groups left out of the list keep the results of earlier runs there, as
+//! they do under criterion.
 
 // `ours!` writes a one-operand tuple as `(a)`.
 #![allow(unused_parens)]
