@@ -149,7 +149,7 @@ fn result_tokens(ty: Type, exprs: &[TokenStream]) -> TokenStream {
 /// `if c { .. } else { .. }` with each arm's values in `shape`, in the order `order` (the
 /// indices of the branch's values: `0..n` for all of them as they come).
 fn render_branch(b: &BranchParts, shape: Shape, order: &[usize]) -> TokenStream {
-    let identity = order.iter().enumerate().all(|(k, &i)| k == i);
+    let identity = is_identity(order);
     let arm = |a: &Arm| match a {
         Arm::Inline(stmts, exprs) => {
             let exprs: Vec<TokenStream> = order.iter().map(|&i| exprs[i].clone()).collect();
@@ -179,6 +179,11 @@ fn render_branch(b: &BranchParts, shape: Shape, order: &[usize]) -> TokenStream 
     quote! { if #cond { #then } else { #els } }
 }
 
+/// Whether `order` takes every value where it is.
+fn is_identity(order: &[usize]) -> bool {
+    order.iter().enumerate().all(|(k, &i)| k == i)
+}
+
 /// The statements and the value of a region computing `exprs`, in `shape`. Statements ending in
 /// `let (a, b) = e;` whose value is `(a, b)` end in `e` instead; for a branch, also when the
 /// value takes the names in another order (the vs layout's `[x, y, z, s]` of a branch computing
@@ -206,7 +211,7 @@ fn tail(
             o.len() == last.names.len() && distinct.len() == o.len()
         });
         if let Some(order) = order {
-            let identity = order.iter().enumerate().all(|(k, &i)| k == i);
+            let identity = is_identity(order.as_slice());
             let value = match &last.branch {
                 Some(b) => Some(render_branch(b, shape, &order)),
                 None if identity => Some(shape.wrap(std::slice::from_ref(&last.rhs))),
@@ -509,9 +514,7 @@ impl Emitter<'_> {
         }
         if levels.values().any(|&l| l > 0) {
             for &id in &topo {
-                let mut operands = self.g.node(id).eager_operands();
-                operands.extend(extra.get(&id).into_iter().flatten());
-                for o in operands {
+                for o in self.scheduled_operands(id, &extra) {
                     let below = levels.get(&o).is_some_and(|&l| l < levels[&id]);
                     if below && !self.g.node(o).is_leaf() && !self.is_constant(o) {
                         force.insert(o);
@@ -721,11 +724,10 @@ impl Emitter<'_> {
         in_s: &HashMap<Id, usize>,
         extra: &HashMap<Id, Vec<Id>>,
         levels: &mut HashMap<Id, u32>,
-    ) -> u32 {
+    ) {
         let node = self.g.node(id);
-        let mut operands = node.eager_operands();
-        operands.extend(extra.get(&id).into_iter().flatten());
-        let below = operands
+        let below = self
+            .scheduled_operands(id, extra)
             .iter()
             .filter_map(|o| levels.get(o))
             .max()
@@ -740,9 +742,15 @@ impl Emitter<'_> {
             }
             _ => false,
         };
-        let l = below + u32::from(calls);
-        levels.insert(id, l);
-        l
+        levels.insert(id, below + u32::from(calls));
+    }
+
+    /// What must be computed before `id` in its region: its eager operands, and for a branch
+    /// the region's nodes its arms read (`extra`).
+    fn scheduled_operands(&self, id: Id, extra: &HashMap<Id, Vec<Id>>) -> Vec<Id> {
+        let mut operands = self.g.node(id).eager_operands();
+        operands.extend(extra.get(&id).into_iter().flatten());
+        operands
     }
 
     /// Whether computing `roots` (outside the region `in_s` and the names bound) calls a

@@ -463,10 +463,18 @@ pub fn generate_module(
     } else {
         Vec::new()
     };
-    let kernel_doc = if kernels.is_empty() {
-        ""
+    let kernel_names: Vec<&str> = funcs
+        .iter()
+        .filter(|f| is_kernel(**f, scalar))
+        .map(|f| f.name())
+        .collect();
+    let kernel_doc = if kernel_names.is_empty() {
+        String::new()
     } else {
-        " acos is an inline kernel (`codegen/src/kernels_f32.rs`)."
+        format!(
+            " {} from inline kernels (`codegen/src/kernels_f32.rs`).",
+            kernel_names.join(", ")
+        )
     };
     math_fns.extend(kernels);
     let mut file_items = Vec::new();
