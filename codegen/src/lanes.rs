@@ -237,6 +237,13 @@ impl Tree {
         }
     }
 
+    /// The lanes in which the node's value is negated.
+    fn neg(&self) -> [bool; 4] {
+        match self {
+            Tree::Leaf { neg, .. } | Tree::Bin { neg, .. } => *neg,
+        }
+    }
+
     fn has_product(&self) -> bool {
         match self {
             Tree::Leaf { y, .. } => y.is_some(),
@@ -349,6 +356,8 @@ struct Writer<'a> {
     stmts: Vec<TokenStream>,
     shuffles: BTreeMap<(Source, [u16; 4]), Ident>,
     loaded: BTreeMap<Source, Ident>,
+    /// The sign flips made, by vector and mask.
+    flipped: BTreeMap<(String, [bool; 4]), Ident>,
     counter: usize,
     ops: LaneOps,
 }
@@ -401,10 +410,14 @@ impl Writer<'_> {
         out
     }
 
-    /// `v` with the sign bit of the lanes in `mask` flipped (itself if none).
+    /// `v` with the sign bit of the lanes in `mask` flipped (itself if none); one `xorps` per
+    /// vector and mask, however often it is asked for.
     fn flip(&mut self, v: Ident, mask: [bool; 4]) -> Ident {
         if !mask.iter().any(|&m| m) {
             return v;
+        }
+        if let Some(f) = self.flipped.get(&(v.to_string(), mask)) {
+            return f.clone();
         }
         let lit = |m: bool| {
             if m {
@@ -419,30 +432,51 @@ impl Writer<'_> {
         self.stmts
             .push(quote! { let #out = _mm_xor_ps(#v, _mm_set_ps(#m3, #m2, #m1, #m0)); });
         self.ops.sign_flips += 1;
+        self.flipped.insert((v.to_string(), mask), out.clone());
         out
     }
 
-    fn tree(&mut self, t: &Tree) -> Ident {
+    /// The value of `t` with the lanes in `extra` negated.
+    ///
+    /// A product's negation goes to one of its factor vectors ((-x) y = -(x y), bit for bit),
+    /// preferably one from a parameter: that one is loaded on entry, so its sign flip runs
+    /// while the computed values are still on their way, instead of after the product on the
+    /// path to the result (`step` f32: two `xorps` fewer on that path, BENCHMARKS.md, 27). A
+    /// sum's negation stays after it: -(x + y) and (-x) + (-y) differ in the sign of a zero
+    /// result. A right operand's negation joins the sign flip its parent needs where lanes
+    /// differ in their operation (x - (-y) = x + y), so the two cost one `xorps` or none.
+    fn tree(&mut self, t: &Tree, extra: [bool; 4]) -> Ident {
         match t {
             Tree::Leaf { x, y: None, neg } => {
                 let v = self.vector(x);
-                self.flip(v, *neg)
+                self.flip(v, xor(*neg, extra))
             }
             Tree::Leaf { x, y: Some(y), neg } => {
-                let (a, b) = (self.vector(x), self.vector(y));
+                let mask = xor(*neg, extra);
+                let (mut a, mut b) = (self.vector(x), self.vector(y));
+                let flipped = |w: &Self, v: &Ident| w.flipped.contains_key(&(v.to_string(), mask));
+                let param = |v: &Vector| matches!(v.0, Source::Param(_));
+                // The factor already flipped so, else one from a parameter, else the first.
+                let second = !flipped(self, &a) && (flipped(self, &b) || (param(y) && !param(x)));
+                if second {
+                    b = self.flip(b, mask);
+                } else {
+                    a = self.flip(a, mask);
+                }
                 let v = self.fresh();
                 self.stmts.push(quote! { let #v = _mm_mul_ps(#a, #b); });
                 self.ops.products += 1;
-                self.flip(v, *neg)
+                v
             }
             Tree::Bin { l, r, sub, neg } => {
-                let a = self.tree(l);
-                let b = self.tree(r);
-                // One operation for all lanes: the one most lanes have; the others get the
-                // right operand's sign flipped (x - y = x + (-y), x + y = x - (-y)).
-                let subs = sub.iter().filter(|&&s| s).count();
-                let as_sub = subs > 2;
-                let b = self.flip(b, sub.map(|s| s != as_sub));
+                let a = self.tree(l, [false; 4]);
+                // One operation for all lanes; the others get the right operand's sign flipped
+                // (x - y = x + (-y), x + y = x - (-y)). Taken with the operand's own negation,
+                // lane k subtracts the operand's unnegated value where `sub` and `neg` differ:
+                // the operation most lanes then need leaves the fewest lanes to flip.
+                let wants = xor(*sub, r.neg());
+                let as_sub = wants.iter().filter(|&&s| s).count() > 2;
+                let b = self.tree(r, sub.map(|s| s != as_sub));
                 let v = self.fresh();
                 self.stmts.push(if as_sub {
                     quote! { let #v = _mm_sub_ps(#a, #b); }
@@ -450,10 +484,15 @@ impl Writer<'_> {
                     quote! { let #v = _mm_add_ps(#a, #b); }
                 });
                 self.ops.sums += 1;
-                self.flip(v, *neg)
+                self.flip(v, xor(*neg, extra))
             }
         }
     }
+}
+
+/// Lane by lane, a != b.
+fn xor(a: [bool; 4], b: [bool; 4]) -> [bool; 4] {
+    [a[0] != b[0], a[1] != b[1], a[2] != b[2], a[3] != b[3]]
 }
 
 impl LaneForm {
@@ -466,10 +505,11 @@ impl LaneForm {
             stmts: Vec::new(),
             shuffles: BTreeMap::new(),
             loaded: BTreeMap::new(),
+            flipped: BTreeMap::new(),
             counter: 0,
             ops: LaneOps::default(),
         };
-        let v = w.tree(&self.tree);
+        let v = w.tree(&self.tree, [false; 4]);
         let stmts = w.stmts;
         let prelude = if self.computed.is_empty() {
             quote! {}

@@ -588,3 +588,70 @@ fn work_that_waits_for_no_call_comes_before_the_first() {
         assert!(seen_call, "{function} calls no library function:\n{body}");
     }
 }
+
+/// In a lane form, a product's sign flip goes to a factor from a parameter, not to the product:
+/// the parameter is loaded on entry, so its `xorps` runs while the computed values (step's
+/// sincos) are still on their way, where a flip of the product sat on the path to the result
+/// (step f32 1.05-1.06 -> 1.02-1.04 of glam, BENCHMARKS.md, 27). Checked on the SSE2 bodies of
+/// both layouts: no `_mm_xor_ps` takes a product, and none in step or integrate takes a vector
+/// made from the computed values.
+#[test]
+fn sign_flips_go_to_factors_that_are_ready_first() {
+    for layout in ["sv", "vs"] {
+        let dir = scratch(&format!("flips_{layout}"));
+        let functions = ["mul", "step", "integrate"];
+        let src = emit(
+            &dir,
+            "flips.rs",
+            &[
+                "--layout",
+                layout,
+                "--scalar",
+                "f32",
+                "--functions",
+                &functions.join(","),
+            ],
+        );
+        for function in functions {
+            let start = src
+                .find(&format!("\npub fn {function}("))
+                .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
+            let body = &src[start..];
+            let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
+            // What each vector is made from: a product, or the vectors it shuffles or flips.
+            let mut products: Vec<&str> = Vec::new();
+            let mut from_computed: Vec<&str> = vec!["computed_v"];
+            let mut flips = 0;
+            for line in body.lines().map(str::trim) {
+                let Some((name, value)) =
+                    line.strip_prefix("let ").and_then(|l| l.split_once(" = "))
+                else {
+                    continue;
+                };
+                let args = identifiers(value.split_once('(').map_or("", |(_, a)| a));
+                if value.starts_with("_mm_mul_ps(") {
+                    products.push(name);
+                } else if value.starts_with("_mm_xor_ps(") {
+                    flips += 1;
+                    let flipped = args.first().copied().unwrap_or("");
+                    assert!(
+                        !products.contains(&flipped),
+                        "{layout} {function}: `{line}` flips a product:\n{body}"
+                    );
+                    if function != "mul" {
+                        assert!(
+                            !from_computed.contains(&flipped),
+                            "{layout} {function}: `{line}` flips a computed vector:\n{body}"
+                        );
+                    }
+                }
+                let derived =
+                    value.starts_with("_mm_shuffle_ps::<") || value.starts_with("_mm_xor_ps(");
+                if derived && args.iter().any(|a| from_computed.contains(a)) {
+                    from_computed.push(name);
+                }
+            }
+            assert!(flips > 0, "{layout} {function} flips no sign:\n{body}");
+        }
+    }
+}
