@@ -706,15 +706,18 @@ fn angular_velocity_scalar_zero<A: Api>(&(q, omega): &(Q, V)) -> Option<Compared
     Some(Compared::new(err, tol, &[s], &[0.0]))
 }
 
-/// The bound on ||r| - 1| for the rotation factor r = (cos x, (h/2) sinc(x) ω) that integrate
-/// builds, x = ½ h |ω|.
+/// The bound on ||r| - 1| for the rotation factor r = (cos x, sin(x) ẑ) that integrate builds,
+/// x = ½ h |ω|, and on |r̂ - r(x̂)|.
 ///
-/// x is computed as 0.5·sqrt(Σω²)·h: relative error ρ ≤ γ(3)/2 + 2u = 3.5u. cos x to 2u; the
-/// vector part sin(x̂)·((h/2)ω/x̂) (the spec's `sinc_times`) to σ ≤ 2u (sin) + u (division) +
-/// 2u (the products by h/2 and by sin), and its norm is X/x̂ · sin x̂ (1 + σ) with X/x̂ =
-/// 1/(1 + ρ); so |r|² = cos² x̂ (1 + 2u)² + sin² x̂ (1 + σ)² / (1 + ρ)² is within 2·8.5u of 1
-/// (whatever the size of x, since the same x̂ is used in both parts). At x̂ = 0 the vector part
-/// is 0 exactly (sin 0 times (h/2)ω/1), and so is (h/2)ω there (up to underflow).
+/// x is computed as 0.5·n̂·h with n̂ = sqrt(Σω²): relative error ρ ≤ γ(3)/2 + 2u = 3.5u
+/// ([`half_angle_relative_error`]). cos x̂ to 2u; the vector part sin(x̂)·û with û = ω/n̂ (the
+/// spec's `unit_or_zero`, the same n̂) to σ ≤ 2u (sin) + u (the product) + u (the quotient) +
+/// 2.5u (n̂ = |ω|(1 + 2.5u): γ(3)/2 and the square root's u), that is 6.5u; where ω is scaled by
+/// its largest component first (`length_scaled`, for |ω|² outside the safe range), n̂ is within
+/// 4.5u (the three quotients by m, γ(3)/2, the square root and the product by m) and σ within
+/// 8.5u. So |r̂|² = cos² x̂ (1 + 2u)² + sin² x̂ (1 + σ)² is within 2·8.5u of 1, whatever the size
+/// of x, and r̂ within 8.5u of r(x̂) in norm and direction (each û component's own quotient
+/// rounding is in the u above). At ω = 0 the vector part is 0 exactly (sin x̂ times 0/(0 + 1)).
 fn rotation_factor_deviation(eps: f64) -> f64 {
     8.5 * eps / 2.0
 }
@@ -726,13 +729,14 @@ fn half_angle_relative_error(eps: f64) -> f64 {
 
 /// step computes the factor r̃ = (1 - â, v̂) from one sincos of the quarter angle ŷ = fl(¼|ω|h)
 /// = x̂/2 (exactly half of integrate's x̂: the same rounding, scaled by a power of two):
-/// â = 2 sin²ŷ = 1 - cos x̂ without cancellation and v̂ = cos ŷ · sin ŷ · ((h/2)ω/ŷ) =
-/// ẑ sin x̂ · x/x̂; and then q + (r̃ - 1) ⊗ q, never forming 1 - â.
+/// â = 2 sin²ŷ = 1 - cos x̂ without cancellation and v̂ = 2 cos ŷ sin ŷ · û = sin x̂ · û with
+/// û = ω/n̂ (integrate's, [`rotation_factor_deviation`]); and then q + (r̃ - 1) ⊗ q, never
+/// forming 1 - â.
 ///
 /// Its deviation from a unit factor: with A = 1 - cos x̂, â = A(1 + δa), |δa| ≤ 5u (sin's 2u
-/// twice and the product), and K = |v̂|² = sin²x̂ (1 + δK), |δK| ≤ 2(8u + ρ) = 23u (v̂'s
-/// components: the product (h/2)ω, the quotient, the products by sin and cos, sin's and cos's
-/// 2u each: 8u; and x/x̂ = 1/(1 + ρ), ρ = 3.5u). Since (1 - A)² + sin²x̂ = 1 exactly,
+/// twice and the product), and K = |v̂|² = sin²x̂ (1 + δK), |δK| ≤ 2·11.5u = 23u (v̂'s
+/// components: sin's and cos's 2u each, their product, the product by û: 6u, the doubling
+/// exact; and |û| - 1 within 3.5u, 5.5u where ω is scaled first). Since (1 - A)² + sin²x̂ = 1 exactly,
 /// |r̃|² - 1 = â² - 2â + K = -2A cos x̂ δa + sin²x̂ δK to first order, and sin²x̂ = A(2 - A) ≤ 2A:
 /// ||r̃|² - 1| ≤ 56u A, so ||r̃| - 1| ≤ 28u A = 14u |r(x̂) - 1|² (|r - 1|² = 2A): at most
 /// 14u m², m a bound on |r̃ - 1| ([`step_delta_bound`]), which is at most 56u (A ≤ 2).
@@ -742,7 +746,8 @@ fn step_factor_deviation(m: f64, eps: f64) -> f64 {
 
 /// A bound on |r̃ - 1| for step's factor at x = ½ h|ω| (exact): |r(x̂) - 1| = 2|sin(x̂/2)| ≤
 /// 2|sin(x/2)| + ρx with the half angle's error ρ = 3.5u, at most 2; and |r̃ - r(x̂)| ≤ 16u
-/// (the scalar part A δa ≤ 10u, the vector part sin x̂ (8u + ρ) ≤ 11.5u: √(10² + 11.5²) < 16).
+/// (the scalar part A δa ≤ 10u, the vector part sin x̂ · 11.5u ([`step_factor_deviation`]):
+/// √(10² + 11.5²) < 16).
 fn step_delta_bound(x: f64, eps: f64) -> f64 {
     let u = eps / 2.0;
     (2.0 * (x / 2.0).sin().abs() + half_angle_relative_error(eps) * x).min(2.0)
@@ -786,11 +791,12 @@ fn integrate_norm<A: Api>(&(q, omega, t): &(Q, V, f64)) -> Option<Compared> {
 /// step(q, ω, h) = integrate(q, ω, h).
 ///
 /// Both represent the same angle: step's quarter angle ŷ is exactly half of integrate's x̂
-/// (the same length of ω, scaled by ¼ and ½). integrate applies (ĉ, k) with ĉ = cos x̂ to 2u
-/// and k = ẑ sin x̂ · x/x̂ to 5u ([`rotation_factor_deviation`]), step (1 - â, v̂) with
-/// â = (1 - cos x̂)(1 + 5u) and v̂ = ẑ sin x̂ · x/x̂ to 8u ([`step_factor_deviation`]): the
-/// scalar parts differ by ≤ 5u·2 + 2u = 12u, the vector parts by ≤ 13u, so the factors by
-/// ≤ √(12² + 13²)u < 18u, which moves a component by ≤ 18u|q|. Rounding per component:
+/// (the same length of ω, scaled by ¼ and ½), and both take the same û = ω/n̂. integrate
+/// applies (ĉ, k) with ĉ = cos x̂ to 2u and k = sin x̂ · û to 3u (sin and the product), step
+/// (1 - â, v̂) with â = (1 - cos x̂)(1 + 5u) and v̂ = sin x̂ · û to 6u
+/// ([`step_factor_deviation`]): the scalar parts differ by ≤ 5u·2 + 2u = 12u, the vector parts
+/// by ≤ 9u |û| (|û| within 5.5u of 1), so the factors by ≤ √(12² + 9²)u = 15u (to first
+/// order; 15.1u with |û|), which moves a component by ≤ 15.1u|q|. Rounding per component:
 /// integrate's products (as `mul`) ≤ γ(4)|r||q|; step's last stage ≤ γ(3) m |q| + u|q| (m from
 /// [`step_delta_bound`]). Measured componentwise relative to |q|.
 fn step_equals_integrate<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compared> {
@@ -800,7 +806,7 @@ fn step_equals_integrate<A: Api>(&(q, omega, h): &(Q, V, f64)) -> Option<Compare
     let eps = A::EPS;
     let u = eps / 2.0;
     let m = step_delta_bound(0.5 * h.abs() * norm(&omega), eps);
-    let tol = 18.0 * u
+    let tol = 15.1 * u
         + gamma(4.0, eps) * (1.0 + rotation_factor_deviation(eps))
         + gamma(3.0, eps) * m
         + u * (1.0 + step_factor_deviation(m, eps));
@@ -2062,7 +2068,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
             row: 12,
             name: "step",
             claim: "step(q, ω, h) = integrate(q, ω, h), componentwise relative to |q|; \
-                    tol 18u + γ(4) + γ(3)m + u"
+                    tol 15.1u + γ(4) + γ(3)m + u"
                 .into(),
             params: &["q", "omega", "h"],
             hard,
