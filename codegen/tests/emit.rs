@@ -524,10 +524,13 @@ fn identifiers(line: &str) -> Vec<&str> {
 /// Work that waits for no library call is emitted before the first call: every float register
 /// is caller-saved, so the compiler keeps code on its side of a call, and from_rotation_vector's
 /// n + z written in the expression after the sincos was added after it, on the way to the
-/// division (BENCHMARKS.md, 26). Checked on f64 bodies (the f32 ones end in lane forms) that
-/// are one region (log's out-of-line arm has calls of its own, emitted before the hot path):
-/// after the first line with a call, every one-line `let` calls the library or reads a name
-/// bound by such a line.
+/// division (BENCHMARKS.md, 26). Checked on f64 bodies (the f32 ones end in lane forms) without
+/// an out-of-line arm (log's has calls of its own, emitted before the hot path), region by
+/// region: after the first line with a call in a region, every one-line `let` of it calls the
+/// library or reads a name bound by such a line. An arm of an `if` is a region of its own, as
+/// the emitter sorts it: its work cannot move before the branch, so a call before the `if` does
+/// not count in the arm (exp calls exp(s) before the branch whose arms take the square root,
+/// 28; with the call in each arm after the root it measured the same, 13.1-13.2 ns).
 #[test]
 fn work_that_waits_for_no_call_comes_before_the_first() {
     let dir = scratch("call_order");
@@ -568,7 +571,28 @@ fn work_that_waits_for_no_call_comes_before_the_first() {
         let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
         let mut waiting: Vec<&str> = Vec::new();
         let mut seen_call = false;
+        // The `if`s open around the line: the brace depth inside them, whether a call came
+        // before them in the enclosing region, and whether one of their arms so far had one.
+        let mut open: Vec<(usize, bool, bool)> = Vec::new();
+        let mut depth = 0usize;
         for line in body.lines().map(str::trim) {
+            if line == "} else {" {
+                if let Some((_, _, any_arm)) = open.last_mut() {
+                    *any_arm |= seen_call;
+                    seen_call = false;
+                }
+            }
+            depth += line.matches('{').count();
+            depth -= line.matches('}').count().min(depth);
+            while open.last().is_some_and(|&(d, _, _)| depth < d) {
+                if let Some((_, before, any_arm)) = open.pop() {
+                    seen_call = before || any_arm || seen_call;
+                }
+            }
+            if line.ends_with('{') && (line.starts_with("if ") || line.contains(" = if ")) {
+                open.push((depth, seen_call, false));
+                seen_call = false;
+            }
             let calls_here = calls.iter().any(|c| line.contains(c));
             seen_call |= calls_here;
             let Some(rest) = line.strip_prefix("let ") else {
