@@ -7,22 +7,31 @@ and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat. <= 1.00 meets the go
 `python3 generated/benches/ratios.py target/interleaved`: the same table from the interleaved
 measurement (`QUATSPEC_INTERLEAVED=all cargo bench -p quatspec --bench ops`), which records
 each contender's fastest time instead of criterion's median.
+
+With several directories (copies of target/interleaved from runs in separate processes), each
+contender's time is its fastest over them: a contender's time is steady within a process but
+can differ between processes (exp's vs_f32 7.4-7.6 ns in three runs and 11.0 in a fourth), and
+the host's noise only ever adds time.
 """
 import json
 import pathlib
 import sys
 
-root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "target/criterion")
+roots = [pathlib.Path(a) for a in sys.argv[1:]] or [pathlib.Path("target/criterion")]
 
 
-def mean_ns(path):
-    est = path / "new" / "estimates.json"
-    if not est.exists():
-        return None
+def one_ns(est):
     # The median: on a shared machine a few samples slowed by other work would move the mean.
     # The interleaved measurement writes its minimum instead.
     e = json.loads(est.read_text())
     return (e["median"] if "median" in e else e["min"])["point_estimate"]
+
+
+def mean_ns(path):
+    """The time of `path` (group/contender, relative to a root): the least over the roots."""
+    times = [one_ns(r / path / "new" / "estimates.json") for r in roots
+             if (r / path / "new" / "estimates.json").exists()]
+    return min(times) if times else None
 
 
 OPS = ["mul", "rotate", "rotate_inverse", "to_rotation_matrix", "from_rotation_matrix",
@@ -32,7 +41,7 @@ rows = []
 print("| operation | sv f64 | vs f64 | fastest f64 peer | sv f32 | vs f32 | glam f32 (SIMD) |")
 print("|---|---|---|---|---|---|---|")
 for op in OPS:
-    g = root / op
+    g = pathlib.Path(op)
     t = {b: mean_ns(g / b) for b in ["sv_f64", "vs_f64", "sv_f32", "vs_f32", "glam_f32", "glam_f64", "nalgebra_f64"]}
     peers64 = {k: v for k, v in (("glam", t["glam_f64"]), ("nalgebra", t["nalgebra_f64"])) if v}
     best64 = min(peers64.items(), key=lambda kv: kv[1]) if peers64 else None
@@ -51,7 +60,7 @@ for op in OPS:
 print()
 print("| 1,000,000-element loop | vs f32 / glam f32 |")
 print("|---|---|")
-tp = root / "throughput_1m"
+tp = pathlib.Path("throughput_1m")
 for op in ["mul", "rotate", "normalize"]:
     ours = mean_ns(tp / f"{op}_vs_f32")
     peer = mean_ns(tp / f"{op}_glam_f32")
