@@ -9,7 +9,9 @@
 //! shuffles). The Hamilton product is one: scalar code compiled from its four sums needs nine to
 //! eleven shuffles, since where one lane subtracts while another adds the compiler blends both
 //! results (SSE2 has no `addsubps`); the lane form needs one shuffle per factor vector (seven)
-//! and flips signs with `xorps`. `step`'s increment (-a, v) ⊗ q is one over a computed source.
+//! and flips signs with `xorps` (or, in a form of parameters only, a product by ±1, which
+//! leaves the shuffle port to the shuffles). `step`'s increment (-a, v) ⊗ q is one over a
+//! computed source.
 //!
 //! The lane form computes what the scalar code computes, bit for bit: the same products of the
 //! same operands (a product's operands may swap: `x * y = y * x`), summed in the same tree, and
@@ -410,27 +412,37 @@ impl Writer<'_> {
         out
     }
 
-    /// `v` with the sign bit of the lanes in `mask` flipped (itself if none); one `xorps` per
-    /// vector and mask, however often it is asked for.
-    fn flip(&mut self, v: Ident, mask: [bool; 4]) -> Ident {
+    /// `v` with the sign bit of the lanes in `mask` flipped (itself if none), once per vector
+    /// and mask however often it is asked for: by `xorps`, or, for a vector of a parameter
+    /// (`param`) in a form of parameters only, as the product by ±1 (-x = (-1) x exactly, NaN
+    /// aside). `xorps` takes one cycle but may run on the port that every shuffle needs (port 5
+    /// of this machine's cores), and a form of parameters only (`mul`) waits for nothing but its
+    /// shuffles: there a product, which runs beside them, is faster (mul sv f32 1.01 -> 1.00 of
+    /// glam). Where computed values come after a call (`step`), the products after it are on
+    /// the path to the result, and the flips by product measured 1% slower: `xorps` there
+    /// (BENCHMARKS.md, 30).
+    fn flip(&mut self, v: Ident, mask: [bool; 4], param: bool) -> Ident {
         if !mask.iter().any(|&m| m) {
             return v;
         }
+        let by_product = param && self.computed.is_empty();
         if let Some(f) = self.flipped.get(&(v.to_string(), mask)) {
             return f.clone();
         }
-        let lit = |m: bool| {
-            if m {
-                quote! { -0.0 }
-            } else {
-                quote! { 0.0 }
-            }
+        let lit = |m: bool| match (m, by_product) {
+            (true, true) => quote! { -1.0 },
+            (false, true) => quote! { 1.0 },
+            (true, false) => quote! { -0.0 },
+            (false, false) => quote! { 0.0 },
         };
         // `_mm_set_ps` takes the lanes from the highest down.
         let [m0, m1, m2, m3] = mask.map(lit);
         let out = self.fresh();
-        self.stmts
-            .push(quote! { let #out = _mm_xor_ps(#v, _mm_set_ps(#m3, #m2, #m1, #m0)); });
+        self.stmts.push(if by_product {
+            quote! { let #out = _mm_mul_ps(#v, _mm_set_ps(#m3, #m2, #m1, #m0)); }
+        } else {
+            quote! { let #out = _mm_xor_ps(#v, _mm_set_ps(#m3, #m2, #m1, #m0)); }
+        });
         self.ops.sign_flips += 1;
         self.flipped.insert((v.to_string(), mask), out.clone());
         out
@@ -449,7 +461,7 @@ impl Writer<'_> {
         match t {
             Tree::Leaf { x, y: None, neg } => {
                 let v = self.vector(x);
-                self.flip(v, xor(*neg, extra))
+                self.flip(v, xor(*neg, extra), matches!(x.0, Source::Param(_)))
             }
             Tree::Leaf { x, y: Some(y), neg } => {
                 let mask = xor(*neg, extra);
@@ -459,9 +471,9 @@ impl Writer<'_> {
                 // The factor already flipped so, else one from a parameter, else the first.
                 let second = !flipped(self, &a) && (flipped(self, &b) || (param(y) && !param(x)));
                 if second {
-                    b = self.flip(b, mask);
+                    b = self.flip(b, mask, param(y));
                 } else {
-                    a = self.flip(a, mask);
+                    a = self.flip(a, mask, param(x));
                 }
                 let v = self.fresh();
                 self.stmts.push(quote! { let #v = _mm_mul_ps(#a, #b); });
@@ -484,7 +496,7 @@ impl Writer<'_> {
                     quote! { let #v = _mm_add_ps(#a, #b); }
                 });
                 self.ops.sums += 1;
-                self.flip(v, xor(*neg, extra))
+                self.flip(v, xor(*neg, extra), false)
             }
         }
     }

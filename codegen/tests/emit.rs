@@ -617,8 +617,9 @@ fn work_that_waits_for_no_call_comes_before_the_first() {
 /// the parameter is loaded on entry, so its `xorps` runs while the computed values (step's
 /// sincos) are still on their way, where a flip of the product sat on the path to the result
 /// (step f32 1.05-1.06 -> 1.02-1.04 of glam, BENCHMARKS.md, 27). Checked on the SSE2 bodies of
-/// both layouts: no `_mm_xor_ps` takes a product, and none in step or integrate takes a vector
-/// made from the computed values.
+/// both layouts: no sign flip takes a product, and none in step or integrate takes a vector made
+/// from the computed values. (A flip is an `xorps`, or in a form of parameters only a product by
+/// ±1, 30.)
 #[test]
 fn sign_flips_go_to_factors_that_are_ready_first() {
     for layout in ["sv", "vs"] {
@@ -653,9 +654,11 @@ fn sign_flips_go_to_factors_that_are_ready_first() {
                     continue;
                 };
                 let args = identifiers(value.split_once('(').map_or("", |(_, a)| a));
-                if value.starts_with("_mm_mul_ps(") {
+                // A sign flip: `xorps` with a mask, or a product by a vector of ±1.
+                let flip = value.starts_with("_mm_xor_ps(") || value.contains(", _mm_set_ps(");
+                if value.starts_with("_mm_mul_ps(") && !flip {
                     products.push(name);
-                } else if value.starts_with("_mm_xor_ps(") {
+                } else if flip {
                     flips += 1;
                     let flipped = args.first().copied().unwrap_or("");
                     assert!(
@@ -669,8 +672,7 @@ fn sign_flips_go_to_factors_that_are_ready_first() {
                         );
                     }
                 }
-                let derived =
-                    value.starts_with("_mm_shuffle_ps::<") || value.starts_with("_mm_xor_ps(");
+                let derived = value.starts_with("_mm_shuffle_ps::<") || flip;
                 if derived && args.iter().any(|a| from_computed.contains(a)) {
                     from_computed.push(name);
                 }
