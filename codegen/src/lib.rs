@@ -198,9 +198,9 @@ pub fn generate_function(
             doc.push(String::new());
             doc.push(format!(
                 "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \
-                 products, {} sums and differences, {} sign flips): the same products summed in \
-                 the same order as the scalar form used elsewhere, so the same results, bit for \
-                 bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the store \
+                 products, {} sums and differences, {} sign flips, by `xorps` or by a product by ±1): \
+                 the same products summed in the same order as the scalar form used elsewhere, \
+                 so the same results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the store \
                  to `[f32; 4]` that SSE2 intrinsics take.",
                 lops.shuffles, lops.products, lops.sums, lops.sign_flips
             ));
