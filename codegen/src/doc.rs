@@ -750,8 +750,9 @@ impl Doc<'_> {
             (
                 5,
                 "from_rotation_matrix",
-                "returns the unit quaternion with `s ≥ 0`; at an exact half turn (`s = 0`) the \
-                 component of largest magnitude among `x, y, z` is positive. \
+                "returns the unit quaternion with `s ≥ 0`; at an exact half turn (`s = 0`) `z` \
+                 is positive where `z² > x² + y²`, and otherwise the larger of `x` and `y` by \
+                 magnitude (`x` on a tie). \
                  `try_from_rotation_matrix` returns `None` unless the matrix is a rotation.",
             ),
             (

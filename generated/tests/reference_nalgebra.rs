@@ -507,17 +507,37 @@ macro_rules! layout_suite {
                 }
             }
 
-            /// The documented sign: s >= 0, and at s = 0 the largest of |x|, |y|, |z| is positive.
+            /// The documented sign: s >= 0, and at s = 0 z is positive where z² > x² + y²,
+            /// otherwise the larger of x and y by magnitude (x on a tie). Read from q's own
+            /// components; where the squares compare within 1e-12 (rounding could decide either
+            /// way), either of the two is accepted.
             #[track_caller]
             fn check_sign_convention(q: [f64; 4], m: [[f64; 3]; 3]) {
                 let s = L.s(q);
                 assert!(s >= 0.0, "from_rotation_matrix: s = {s:e} < 0 for m = {m:?}, got q = {q:?}");
                 if s == 0.0 {
-                    let v = [q[L.v[0]], q[L.v[1]], q[L.v[2]]];
-                    let big = v.iter().fold(0.0f64, |b, x| if x.abs() > b.abs() { *x } else { b });
+                    let [x, y, z] = [q[L.v[0]], q[L.v[1]], q[L.v[2]]];
+                    const CLOSE: f64 = 1e-12;
+                    // The larger of x and y, or either of them if they are close.
+                    let xy = x * x - y * y;
+                    let xy_ok = if xy > CLOSE {
+                        x > 0.0
+                    } else if xy < -CLOSE {
+                        y > 0.0
+                    } else {
+                        x > 0.0 || y > 0.0
+                    };
+                    let zz = z * z - (x * x + y * y);
+                    let ok = if zz > CLOSE {
+                        z > 0.0
+                    } else if zz < -CLOSE {
+                        xy_ok
+                    } else {
+                        z > 0.0 || xy_ok
+                    };
                     assert!(
-                        big > 0.0,
-                        "from_rotation_matrix: at s = 0 the largest of x, y, z must be positive; m = {m:?}, got q = {q:?}"
+                        ok,
+                        "from_rotation_matrix: at s = 0, z must be positive where z² > x² + y², else the larger of x and y; m = {m:?}, got q = {q:?}"
                     );
                 }
             }

@@ -638,13 +638,14 @@ fn rotation_matrix_axis<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
 
 /// from_rotation_matrix(to_rotation_matrix(q)) = ±q, with s >= 0.
 ///
-/// Shepperd's method takes r = sqrt(1 + ...) ≥ 1 for the largest of 4s², 4x², 4y², 4z²; its
-/// sensitivity to entry errors ΔR is ≤ 0.75 ΔR for the largest component (3 entries, /4r) and
+/// The arm takes r = sqrt(4c²) ≥ 1 for the component c it solves for (c² ≥ ¼: the larger of
+/// the pair, x and y or z and s, with the larger sum of squares); its sensitivity to entry
+/// errors ΔR is ≤ 0.75 ΔR for that component (3 entries, /4r) and
 /// ≤ 2.5 ΔR for the others (k = 0.5/r ≤ 1/2 times a difference of 2 entries, plus that
 /// difference, ≤ 2r|x|, times Δk): |Δq| ≤ √(0.75² + 3·2.5²) ΔR ≤ 4.4 ΔR. The input matrix is
 /// R̂ + η(R̂ - I) + rounding: ΔR ≤ 5u + 2|η|. The method's own rounding: r has relative error
-/// ≤ 7u (≤ 3 additions of entries of total ≤ 4, relative to r² ≥ 1, halved by the square root,
-/// plus the root's rounding), the largest component 0.5 r so ≤ 7u, the others k·(difference)
+/// ≤ 7u (3 additions of entries of total ≤ 4, (1 ∓ R₃₃) ∓ (R₂₂ ∓ R₁₁), relative to r² ≥ 1,
+/// halved by the square root, plus the root's rounding), c = 0.5 r so ≤ 7u, the others k·(difference)
 /// ≤ 7u + 3u: over 4 components ≤ √(7² + 3·10²) u ≤ 19u. And q differs from q/|q| by |η|/2.
 fn rotation_matrix_round_trip<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let out = A::from_rotation_matrix(A::to_rotation_matrix(q));
