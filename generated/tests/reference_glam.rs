@@ -25,7 +25,7 @@
 //! | inverse, unit q | 2.5 EPS + dev | glam gives q*; ours q*/|q|² with |q|² = 1 + dev within γ_4 (4u), and a division (u) |
 //! | inverse, any q | 5 EPS / |q| | against glam's q* / |q|²: 4u + u each side |
 //! | to_rotation_matrix | 5 EPS | the same formula; diagonal 1 - (2y² + 2z²): 5u each side, off-diagonal 2u |
-//! | from_rotation_matrix | 8.5 EPS | exact rotation matrices; Shepperd (ours) 8.5u, DirectXMath (glam) 8u |
+//! | from_rotation_matrix | 8.5 EPS | exact rotation matrices; ours 8.5u (glam's choice of arm, with s made nonnegative), DirectXMath (glam) 8u |
 //! | rotate, rotate_inverse | (15.5 EPS + dev) |p| | see `rotate_bound` |
 //! | from_rotation_vector | (5.5 + 1.5 |phi|) EPS | see `from_rotation_vector_bound` |
 //! | to_rotation_vector | 6.5 EPS |phi| | see `to_rotation_vector_matches_glam_to_scaled_axis` |
@@ -509,7 +509,7 @@ macro_rules! glam_suite {
                     let m: [[T; 3]; 3] = me.map(|r| r.map(T::of));
                     let got = canon(qs::from_rotation_matrix(m));
                     let inp = || format!("m = {m:?} (the rotation of q = {qe:?})");
-                    // Exact rotation matrices: ours (Shepperd) is within 8.5u of ±q, glam
+                    // Exact rotation matrices: ours is within 8.5u of ±q, glam
                     // (DirectXMath's XMQuaternionRotationMatrix) within 8u: 8.25 EPS together.
                     // Against q itself: 8.5u, and q's f64 value is within 2 f64 roundings.
                     let want = from_g($Q::from_mat3(&to_gm(m)));
