@@ -91,6 +91,15 @@ fn public_functions(src: &str) -> Vec<String> {
         .collect()
 }
 
+/// The text of the top-level `pub fn function` of a generated file, through its closing brace.
+fn function_body<'a>(src: &'a str, function: &str) -> &'a str {
+    let start = src
+        .find(&format!("\npub fn {function}("))
+        .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
+    let body = &src[start..];
+    &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)]
+}
+
 #[test]
 fn every_layout_and_scalar_compiles_alone() {
     let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
@@ -320,11 +329,7 @@ fn a_result_that_is_a_branch_is_returned_from_its_arms() {
                 function,
             ],
         );
-        let start = src
-            .find(&format!("pub fn {function}("))
-            .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
-        let body = &src[start..];
-        let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
+        let body = function_body(&src, function);
         assert!(
             !body.contains("let ("),
             "{layout} {function} binds a tuple:\n{body}"
@@ -564,11 +569,7 @@ fn work_that_waits_for_no_call_comes_before_the_first() {
         "math::powf(",
     ];
     for function in functions {
-        let start = src
-            .find(&format!("\npub fn {function}("))
-            .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
-        let body = &src[start..];
-        let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
+        let body = function_body(&src, function);
         let mut waiting: Vec<&str> = Vec::new();
         let mut seen_call = false;
         // The `if`s open around the line: the brace depth inside them, whether a call came
@@ -638,11 +639,7 @@ fn sign_flips_go_to_factors_that_are_ready_first() {
             ],
         );
         for function in functions {
-            let start = src
-                .find(&format!("\npub fn {function}("))
-                .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
-            let body = &src[start..];
-            let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
+            let body = function_body(&src, function);
             // What each vector is made from: a product, or the vectors it shuffles or flips.
             let mut products: Vec<&str> = Vec::new();
             let mut from_computed: Vec<&str> = vec!["computed_v"];
