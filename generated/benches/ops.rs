@@ -15,6 +15,11 @@
 //! `target/interleaved` in criterion's layout: `python3 generated/benches/ratios.py
 //! target/interleaved`. Groups left out of the list keep the results of earlier runs there, as
 //! they do under criterion.
+//!
+//! With `QUATSPEC_PROCESSES=n` as well, the interleaved measurement runs in n processes one
+//! after the other, and `target/interleaved` keeps each contender's fastest time over them: a
+//! contender's time is steady within a process but moves between processes with where the
+//! loader places the code (BENCHMARKS.md, "Machine and command").
 
 // `ours!` writes a one-operand tuple as `(a)`.
 #![allow(unused_parens)]
@@ -527,6 +532,9 @@ fn bench_throughput(c: &mut Criterion) {
 static GROUPS: std::sync::Mutex<Vec<&'static str>> = std::sync::Mutex::new(Vec::new());
 
 fn main() {
+    if let Some(n) = processes() {
+        return in_processes(n);
+    }
     let mut c = Criterion::default().configure_from_args();
     bench_ops(&mut c);
     bench_throughput(&mut c);
@@ -545,4 +553,98 @@ fn main() {
         }
         Ok(_) => {}
     }
+}
+
+/// `QUATSPEC_PROCESSES`, where the interleaved measurement is asked for with it: the number of
+/// processes (at least 2; 1 is the plain run).
+fn processes() -> Option<usize> {
+    std::env::var_os("QUATSPEC_INTERLEAVED")?;
+    let n = std::env::var("QUATSPEC_PROCESSES").ok()?;
+    match n.parse::<usize>() {
+        Ok(n) if n > 1 => Some(n),
+        Ok(_) => None,
+        Err(_) => {
+            eprintln!("QUATSPEC_PROCESSES: `{n}` is not a number of processes; running one");
+            None
+        }
+    }
+}
+
+/// Runs this benchmark `n` times as child processes (the same arguments and environment, less
+/// `QUATSPEC_PROCESSES`), and leaves in `target/interleaved` each contender's fastest time over
+/// the children, for the contenders they measured (the files they wrote).
+fn in_processes(n: usize) {
+    let Ok(exe) = std::env::current_exe() else {
+        eprintln!("QUATSPEC_PROCESSES: cannot find this benchmark's executable");
+        std::process::exit(2);
+    };
+    let root = exe
+        .ancestors()
+        .nth(3)
+        .map(|t| t.join("interleaved"))
+        .unwrap_or_else(|| "target/interleaved".into());
+    let mut best: std::collections::BTreeMap<std::path::PathBuf, f64> = Default::default();
+    for k in 1..=n {
+        let started = std::time::SystemTime::now();
+        eprintln!("QUATSPEC_PROCESSES: process {k} of {n}");
+        let status = std::process::Command::new(&exe)
+            .args(std::env::args_os().skip(1))
+            .env_remove("QUATSPEC_PROCESSES")
+            .status();
+        match status {
+            Ok(s) if s.success() => {}
+            other => {
+                eprintln!("QUATSPEC_PROCESSES: process {k} failed: {other:?}");
+                std::process::exit(1);
+            }
+        }
+        for path in estimates(&root) {
+            let fresh = std::fs::metadata(&path)
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| t >= started);
+            let ns = std::fs::read_to_string(&path).ok().and_then(|t| min_ns(&t));
+            if let (true, Some(ns)) = (fresh, ns) {
+                let e = best.entry(path).or_insert(ns);
+                *e = e.min(ns);
+            }
+        }
+    }
+    for (path, ns) in &best {
+        let json = format!("{{\"min\": {{\"point_estimate\": {ns}}}}}\n");
+        if let Err(e) = std::fs::write(path, json) {
+            eprintln!("{}: {e}", path.display());
+        }
+    }
+    println!(
+        "QUATSPEC_PROCESSES: {} contenders, each its fastest of {n} processes, in {}",
+        best.len(),
+        root.display()
+    );
+}
+
+/// The `<group>/<contender>/new/estimates.json` files under `root`.
+fn estimates(root: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let dirs = |p: &std::path::Path| -> Vec<std::path::PathBuf> {
+        std::fs::read_dir(p)
+            .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+            .unwrap_or_default()
+    };
+    let mut out: Vec<std::path::PathBuf> = dirs(root)
+        .iter()
+        .flat_map(|g| dirs(g))
+        .map(|c| c.join("new").join("estimates.json"))
+        .filter(|p| p.is_file())
+        .collect();
+    out.sort();
+    out
+}
+
+/// The time in `{"min": {"point_estimate": ns}}`, as `interleaved` writes it.
+fn min_ns(json: &str) -> Option<f64> {
+    let rest = json.split("\"point_estimate\":").nth(1)?;
+    rest.trim_start()
+        .split(|c: char| c == '}' || c == ',' || c.is_whitespace())
+        .next()?
+        .parse()
+        .ok()
 }
