@@ -252,20 +252,11 @@ fn interleaved(mut g: Group<'_>) {
             }
         }
     }
-    // The bench runs as <target>/release/deps/ops-<hash>.
-    let target = std::env::current_exe()
-        .ok()
-        .and_then(|exe| exe.ancestors().nth(3).map(|t| t.to_path_buf()))
-        .unwrap_or_else(|| "target".into());
+    let root = interleaved_root();
     for ((name, _), ns) in g.contenders.iter().zip(&best) {
-        let dir = target
-            .join("interleaved")
-            .join(g.name)
-            .join(name.replace('/', "_"))
-            .join("new");
-        let json = format!("{{\"min\": {{\"point_estimate\": {ns}}}}}\n");
+        let dir = root.join(g.name).join(name.replace('/', "_")).join("new");
         if let Err(e) = std::fs::create_dir_all(&dir)
-            .and_then(|()| std::fs::write(dir.join("estimates.json"), json))
+            .and_then(|()| std::fs::write(dir.join("estimates.json"), estimate_json(*ns)))
         {
             eprintln!("{}: {e}", dir.display());
         }
@@ -578,11 +569,7 @@ fn in_processes(n: usize) {
         eprintln!("QUATSPEC_PROCESSES: cannot find this benchmark's executable");
         std::process::exit(2);
     };
-    let root = exe
-        .ancestors()
-        .nth(3)
-        .map(|t| t.join("interleaved"))
-        .unwrap_or_else(|| "target/interleaved".into());
+    let root = interleaved_root();
     let mut best: std::collections::BTreeMap<std::path::PathBuf, f64> = Default::default();
     for k in 1..=n {
         let started = std::time::SystemTime::now();
@@ -610,8 +597,7 @@ fn in_processes(n: usize) {
         }
     }
     for (path, ns) in &best {
-        let json = format!("{{\"min\": {{\"point_estimate\": {ns}}}}}\n");
-        if let Err(e) = std::fs::write(path, json) {
+        if let Err(e) = std::fs::write(path, estimate_json(*ns)) {
             eprintln!("{}: {e}", path.display());
         }
     }
@@ -639,7 +625,21 @@ fn estimates(root: &std::path::Path) -> Vec<std::path::PathBuf> {
     out
 }
 
-/// The time in `{"min": {"point_estimate": ns}}`, as `interleaved` writes it.
+/// Where the interleaved measurement writes: `<target>/interleaved`, the bench running as
+/// `<target>/release/deps/ops-<hash>`.
+fn interleaved_root() -> std::path::PathBuf {
+    std::env::current_exe()
+        .ok()
+        .and_then(|exe| exe.ancestors().nth(3).map(|t| t.join("interleaved")))
+        .unwrap_or_else(|| "target/interleaved".into())
+}
+
+/// A contender's fastest time per pass (ns) in criterion's layout of `estimates.json`.
+fn estimate_json(ns: f64) -> String {
+    format!("{{\"min\": {{\"point_estimate\": {ns}}}}}\n")
+}
+
+/// The time in `{"min": {"point_estimate": ns}}`, as [`estimate_json`] writes it.
 fn min_ns(json: &str) -> Option<f64> {
     let rest = json.split("\"point_estimate\":").nth(1)?;
     rest.trim_start()
