@@ -237,6 +237,10 @@ pub struct Body {
     pub single: Option<(Vec<TokenStream>, TokenStream)>,
     pub ops: OpCount,
     pub funcs: BTreeSet<Func>,
+    /// The code negates a comparison, `!(a >= b)`: true for a NaN operand as well, which is
+    /// what the spec means by it, and which clippy's `neg_cmp_op_on_partial_ord` flags; the
+    /// function then allows that lint.
+    pub negated_comparison: bool,
     head: Vec<TokenStream>,
     body: Vec<Stmt>,
 }
@@ -260,6 +264,7 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         counter: 0,
         cold_count: 0,
         funcs: BTreeSet::new(),
+        negated_comparison: false,
     };
     let head = em.destructure(outputs, params, layout);
     let (body, exprs, ops) = em.region(outputs);
@@ -278,6 +283,7 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         single,
         ops,
         funcs: em.funcs,
+        negated_comparison: em.negated_comparison,
         head,
         body,
     }
@@ -292,6 +298,7 @@ struct Emitter<'g> {
     /// Cold arms emitted as functions so far (their names: `cold0`, `cold1`, ..).
     cold_count: usize,
     funcs: BTreeSet<Func>,
+    negated_comparison: bool,
 }
 
 /// Calls `f` on every identifier in `ts`, groups included.
@@ -871,6 +878,7 @@ impl Emitter<'_> {
             }
             Node::Not(a) => {
                 ops.cmp += 1;
+                self.negated_comparison |= matches!(self.g.node(a), Node::Cmp(..));
                 let x = self.render(a, ops);
                 let x = self.wrap(x, UNARY);
                 (quote! { !#x }, UNARY)
@@ -905,6 +913,17 @@ impl Emitter<'_> {
                 let y = self.render(b, ops);
                 let y = self.wrap(y, prec + 1);
                 (quote! { #x #op #y }, prec)
+            }
+            // x == x and x != x, the tests for a number and for NaN, as `is_nan`.
+            Node::Cmp(op @ (CmpOp::Eq | CmpOp::Ne), a, b) if a == b => {
+                ops.cmp += 1;
+                let x = self.render(a, ops);
+                let x = self.wrap(x, ATOM);
+                if op == CmpOp::Eq {
+                    (quote! { !#x.is_nan() }, UNARY)
+                } else {
+                    (quote! { #x.is_nan() }, ATOM)
+                }
             }
             Node::Cmp(op, a, b) => {
                 ops.cmp += 1;

@@ -489,6 +489,14 @@ impl<'a> EntryRenderer<'a> {
                 self.frac_part(a),
                 self.frac_part(b)
             )),
+            // x == x and x != x: the tests for a number and for NaN.
+            TKind::Cmp(op @ (CmpOp::Eq | CmpOp::Ne), a, b) if a.kind == b.kind => {
+                let sym = if *op == CmpOp::Eq { "\\ne" } else { "=" };
+                R::new(
+                    format!("{} {sym} \\mathrm{{NaN}}", at(self.expr(a), SUM, true)),
+                    REL,
+                )
+            }
             TKind::Cmp(op, a, b) => {
                 let sym = match op {
                     CmpOp::Lt => "<",

@@ -217,9 +217,11 @@ pub fn generate_function(
         }
     };
     let docs = doc_attrs(&doc);
+    let allow = negated_comparison_allow(body.negated_comparison);
     let tokens = quote! {
         #docs
         #[inline]
+        #allow
         pub fn #name(#(#params),*) -> #ret {
             #fn_body
         }
@@ -260,6 +262,7 @@ pub fn generate_function(
             ),
         ];
         let docs = doc_attrs(&lines);
+        let allow = negated_comparison_allow(guard.negated_comparison);
         // The guard reads only some parameters; the call reads them all.
         let stmts: Vec<TokenStream> = gstmts
             .iter()
@@ -271,6 +274,7 @@ pub fn generate_function(
             tokens: quote! {
                 #docs
                 #[inline]
+                #allow
                 pub fn #cname(#(#params),*) -> Option<#ret> {
                     #(#stmts)*
                     if #gexpr { Some(#name(#(#args),*)) } else { None }
@@ -281,6 +285,16 @@ pub fn generate_function(
         });
     }
     out
+}
+
+/// For a function whose code negates a comparison (`!(a >= b)`, true for NaN as well, as the
+/// spec means it): the allowance of clippy's lint against that form.
+fn negated_comparison_allow(negated: bool) -> TokenStream {
+    if negated {
+        quote! { #[allow(clippy::neg_cmp_op_on_partial_ord)] }
+    } else {
+        quote! {}
+    }
 }
 
 /// The f32 arc cosine, an inline kernel evaluated in f64 (see the file's head).

@@ -573,25 +573,43 @@ fn work_that_waits_for_no_call_comes_before_the_first() {
         let mut waiting: Vec<&str> = Vec::new();
         let mut seen_call = false;
         // The `if`s open around the line: the brace depth inside them, whether a call came
-        // before them in the enclosing region, and whether one of their arms so far had one.
-        let mut open: Vec<(usize, bool, bool)> = Vec::new();
+        // before them in the enclosing region, whether one of their arms so far had one, and
+        // whether it is the body of a cold arm's function (a region of its own, which runs
+        // where it is called, not where it is written).
+        let mut open: Vec<(usize, bool, bool, bool)> = Vec::new();
         let mut depth = 0usize;
+        let mut pending_fn: Option<bool> = None;
         for line in body.lines().map(str::trim) {
             if line == "} else {" {
-                if let Some((_, _, any_arm)) = open.last_mut() {
+                if let Some((_, _, any_arm, _)) = open.last_mut() {
                     *any_arm |= seen_call;
                     seen_call = false;
                 }
             }
+            // A signature may span lines: the function's body opens at its first `{`.
+            if line.starts_with("fn ") {
+                pending_fn = Some(seen_call);
+                seen_call = false;
+            }
             depth += line.matches('{').count();
             depth -= line.matches('}').count().min(depth);
-            while open.last().is_some_and(|&(d, _, _)| depth < d) {
-                if let Some((_, before, any_arm)) = open.pop() {
-                    seen_call = before || any_arm || seen_call;
+            while open.last().is_some_and(|&(d, _, _, _)| depth < d) {
+                if let Some((_, before, any_arm, is_fn)) = open.pop() {
+                    seen_call = if is_fn {
+                        before
+                    } else {
+                        before || any_arm || seen_call
+                    };
+                }
+            }
+            if line.ends_with('{') {
+                if let Some(before) = pending_fn.take() {
+                    open.push((depth, before, false, true));
+                    continue;
                 }
             }
             if line.ends_with('{') && (line.starts_with("if ") || line.contains(" = if ")) {
-                open.push((depth, seen_call, false));
+                open.push((depth, seen_call, false, false));
                 seen_call = false;
             }
             let calls_here = calls.iter().any(|c| line.contains(c));
