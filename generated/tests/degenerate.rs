@@ -296,3 +296,86 @@ fn log_of_nearly_unit_quaternions_keeps_every_bit_of_ln_norm() {
         }
     }
 }
+
+/// exp((s, v)) for v = k (3, 4, 12), k every power of two from the subnormal range to where
+/// ‖v‖² has long overflowed: |v| = 13k exactly, and ‖v‖² = 169k² is exact wherever it neither
+/// underflows nor overflows; s from where e^s is near the bottom of the normal range to where
+/// it is large. Everywhere: finite, |exp(q)| = e^s and the vector part along v, and the same
+/// for from_rotation_vector(2v) = exp((0, v)). Where |v| < 2^-30 (so that cos|v| and
+/// sin|v|/|v| round to 1), exp(q) = e^s (1, v); up to |v| = 2^20, exp(q) = e^s (cos 13k,
+/// v sin(13k)/(13k)), with 13k exact. (Where e^s 3k is below the normal range, the vector part
+/// has too few digits to compare and only the norm is.)
+///
+/// The bounds, in ε = 2^-52 (f64) or 2^-23 (f32), with libm's exp, sin and cos within 1 ulp:
+/// the norm of exp(q)/e^s takes e^s in the function and in the test (1 each), sin and cos
+/// (1: the norm weighs them by sin² and cos²), ‖v‖ where it is scaled (the quotients v/m, their
+/// squares and sum, the root and the product by m: 2.5), the function's products and quotient
+/// (1.5), and the test's quotient by e^s, squares, sum and root (2.25): 9.25, so 10ε. A
+/// component of the vector part over its v, against another's: the quotients by ‖v‖ or the
+/// products by v, and the test's quotients by 3, 4 or 12 (4ε).
+macro_rules! exp_over_the_range {
+    ($t:ident, $m:ident, $pow2:ident, $lo:expr, $hi:expr, $ss:expr) => {{
+        let u = $t::EPSILON;
+        // |q/e|, so that no square underflows or overflows where e^s is far from 1.
+        let norm = |q: [$t; 4], e: $t| (q.iter().map(|x| (x / e) * (x / e)).sum::<$t>()).sqrt();
+        let along = |w: [$t; 3], what: &str| {
+            let l = w[2] / 12.0;
+            for (wi, ki) in w.iter().zip([3.0, 4.0, 12.0]) {
+                assert!(
+                    (wi - l * ki).abs() <= 4.0 * u * l.abs() * ki,
+                    "along v: {what}"
+                );
+            }
+            l
+        };
+        for s0 in $ss {
+            let s0: $t = s0;
+            let es = s0.exp();
+            for e in $lo..=$hi {
+                let k = $pow2(e);
+                let v = [3.0 * k, 4.0 * k, 12.0 * k];
+                let got = $m::exp([s0, v[0], v[1], v[2]]);
+                let what = format!("exp(({s0}, 2^{e} (3, 4, 12))) = {got:?}");
+                assert!(got.iter().all(|x| x.is_finite()), "{what}");
+                let n = norm(got, es);
+                assert!((n - 1.0).abs() <= 10.0 * u, "norm {n} e^s: {what}");
+                if s0 == 0.0 && e < $hi {
+                    let r = $m::from_rotation_vector(v.map(|x| 2.0 * x));
+                    let what = format!("from_rotation_vector(2^{} (3, 4, 12)) = {r:?}", e + 1);
+                    assert!((norm(r, 1.0) - 1.0).abs() <= 10.0 * u, "{what}");
+                    if 3.0 * k >= $t::MIN_POSITIVE {
+                        along([r[1], r[2], r[3]], &what);
+                    }
+                }
+                if es * 3.0 * k < $t::MIN_POSITIVE {
+                    // The vector part is subnormal or zero: its digits are too few to compare.
+                    continue;
+                }
+                let (l, c) = (along([got[1], got[2], got[3]], &what), got[0]);
+                let a = 13.0 * k;
+                let (want_c, want_l) = if a < $pow2(-30) {
+                    (es, es * k)
+                } else {
+                    (es * a.cos(), es * a.sin() / 13.0)
+                };
+                if a < $pow2(20) {
+                    assert!((c - want_c).abs() <= 4.0 * u * es, "scalar part: {what}");
+                    assert!((l - want_l).abs() <= 4.0 * u * want_l.abs(), "λ: {what}");
+                }
+            }
+        }
+    }};
+}
+
+#[test]
+fn exp_is_right_for_every_size_of_v() {
+    exp_over_the_range!(f64, s, pow2, -1074, 1019, [0.0, -3.0, 2.0, -700.0, 300.0]);
+    exp_over_the_range!(
+        f32,
+        s32,
+        pow2_32,
+        -149,
+        123,
+        [0.0f32, -3.0, 2.0, -80.0, 40.0]
+    );
+}
