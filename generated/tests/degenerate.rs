@@ -379,3 +379,23 @@ fn exp_is_right_for_every_size_of_v() {
         [0.0f32, -3.0, 2.0, -80.0, 40.0]
     );
 }
+
+/// exp's choice of arm (the spec's `exp`) rests on sin n / n being a normal number wherever
+/// ‖v‖² is finite, so that only a small e^s can make l = e^s (sin n / n) subnormal. For f32,
+/// every positive n up to √(largest f32) (at most 2^64), computed as the generated code does
+/// (`f32::sin`, then the quotient): about 1.6e9 values.
+#[test]
+#[ignore = "1.6e9 values: cargo test --release -p quatspec --test degenerate -- --ignored"]
+fn sin_n_over_n_is_normal_for_every_f32_n_whose_square_is_finite() {
+    let top = f32::MAX.sqrt().to_bits();
+    let mut least = (f32::INFINITY, 0.0f32);
+    for bits in 1..=top {
+        let n = f32::from_bits(bits);
+        let q = (n.sin() / n).abs();
+        if q < least.0 {
+            least = (q, n);
+        }
+    }
+    eprintln!("least |sin n / n| = {:e} at n = {:e}", least.0, least.1);
+    assert!(least.0 >= f32::MIN_POSITIVE, "{least:?}");
+}
