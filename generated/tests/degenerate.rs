@@ -312,7 +312,12 @@ fn log_of_nearly_unit_quaternions_keeps_every_bit_of_ln_norm() {
 /// squares and sum, the root and the product by m: 2.5), the function's products and quotient
 /// (1.5), and the test's quotient by e^s, squares, sum and root (2.25): 9.25, so 10ε. A
 /// component of the vector part over its v, against another's: the quotients by ‖v‖ or the
-/// products by v, and the test's quotients by 3, 4 or 12 (4ε).
+/// products by v, and the test's quotients by 3, 4 or 12 (4ε). Against the reference (|v| <
+/// 2^20, where ‖v‖ = 13k exactly), the function and the test call exp, sin and cos with the
+/// same arguments, so libm's errors are the same on both sides: what differs are the
+/// roundings, the function's quotient by n and products by e^s and v and the test's quotient
+/// by 12 (2ε), and the test's product and quotient by 13 (1ε): 3ε for λ, so 4ε; the scalar
+/// part is the same product on both sides (0, 4ε kept).
 macro_rules! exp_over_the_range {
     ($t:ident, $m:ident, $pow2:ident, $lo:expr, $hi:expr, $ss:expr) => {{
         let u = $t::EPSILON;
