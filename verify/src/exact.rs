@@ -41,6 +41,9 @@ pub enum Inconclusive {
     NotPolynomial,
     /// Coefficients or sizes grew past the limits.
     TooLarge,
+    /// A side divides by an expression that is zero (modulo the unit constraints), so
+    /// cross-multiplying the two sides would prove anything.
+    ZeroDenominator,
 }
 
 type R<T> = Result<T, Inconclusive>;
@@ -419,6 +422,11 @@ fn compare_path(
         let r = (|| -> R<Poly> {
             let x = conv.frac(a)?;
             let y = conv.frac(b)?;
+            for den in [&x.den, &y.den] {
+                if conv.rules.reduce(den)?.is_zero() {
+                    return Err(Inconclusive::ZeroDenominator);
+                }
+            }
             let diff = x.num.mul(&y.den)?.sub(&y.num.mul(&x.den)?)?;
             conv.rules.reduce(&diff)
         })();
@@ -458,5 +466,32 @@ mod tests {
             .keys()
             .all(|m| m.iter().all(|(v, e)| *v != input_var(0, 0) || *e < 2)));
         assert_eq!(r.terms(), 10);
+    }
+
+    /// 1/d and 2/d with d = ‖q‖² - 1, zero on the unit sphere: cross-multiplied they agree,
+    /// but neither side is defined, so nothing is proved.
+    #[test]
+    fn a_zero_denominator_proves_nothing() {
+        let mut g = Graph::new();
+        let mut d = g.int(-1);
+        for c in 0..4 {
+            let v = g.input(0, c);
+            let sq = g.mul(v, v);
+            d = g.add(d, sq);
+        }
+        let (one, two) = (g.int(1), g.int(2));
+        let lhs = g.div(one, d);
+        let rhs = g.div(two, d);
+        let params = [(Type::Quat, true)];
+        assert_eq!(
+            compare(&g, &[lhs], &[rhs], &params, Layout::Sv),
+            Exact::Inconclusive(Inconclusive::ZeroDenominator)
+        );
+        // Off the sphere the same sides differ.
+        let free = [(Type::Quat, false)];
+        assert_eq!(
+            compare(&g, &[lhs], &[rhs], &free, Layout::Sv),
+            Exact::Differs { atoms: false }
+        );
     }
 }

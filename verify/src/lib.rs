@@ -484,9 +484,24 @@ fn same_up_to_layout(
             std::mem::discriminant(n) == std::mem::discriminant(m)
                 && match (n, m) {
                     (Node::Const(r), Node::Const(s)) => r == s,
+                    (Node::TypeConst(r), Node::TypeConst(s)) => r == s,
+                    (Node::BoolConst(r), Node::BoolConst(s)) => r == s,
                     (Node::Cmp(o, ..), Node::Cmp(p, ..)) => o == p,
                     (Node::Call(f, _), Node::Call(g, _)) => f == g,
-                    _ => true,
+                    // Nothing but their operands, compared below.
+                    (
+                        Node::Neg(_)
+                        | Node::Add(..)
+                        | Node::Sub(..)
+                        | Node::Mul(..)
+                        | Node::Div(..)
+                        | Node::And(..)
+                        | Node::Or(..)
+                        | Node::Not(_)
+                        | Node::IsFinite(_),
+                        _,
+                    ) => true,
+                    _ => false,
                 }
                 && {
                     let (oa, ob) = (n.eager_operands(), m.eager_operands());
@@ -582,4 +597,34 @@ pub fn any_failed(checks: &[Check]) -> bool {
 /// The types of an entry's parameters, for reports.
 pub fn type_name(t: Type) -> &'static str {
     t.name()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quatspec_core::model::TypeConst;
+
+    /// Two expansions that differ only in a constant of the scalar type or a boolean constant
+    /// are not the same expression.
+    #[test]
+    fn layout_comparison_tells_constants_apart() {
+        let params = [(Type::Scalar, false)];
+        let build = |c: TypeConst, flag: bool| {
+            let mut g = Graph::new();
+            let x = g.input(0, 0);
+            let k = g.type_const(c);
+            let sum = g.add(x, k);
+            let cond = g.bool_const(flag);
+            let one = g.int(1);
+            let out = g.branch(cond, vec![sum], vec![one]);
+            (g, out[0])
+        };
+        let same = |a: &(Graph, Id), b: &(Graph, Id)| {
+            same_up_to_layout(&a.0, a.1, &b.0, b.1, &params, &mut Default::default())
+        };
+        let eps = build(TypeConst::Eps, true);
+        assert!(same(&eps, &build(TypeConst::Eps, true)));
+        assert!(!same(&eps, &build(TypeConst::MinPositive, true)));
+        assert!(!same(&eps, &build(TypeConst::Eps, false)));
+    }
 }
