@@ -1651,6 +1651,7 @@ fn run<A: Api, T: Args>(def: Def<T>, opts: &Options, salt: u64) -> Check {
             cex = Some(best);
         }
     }
+    let cases = def.hard.len() + opts.cases;
     let counterexample = cex.map(|(v, c)| Counterexample {
         inputs: def
             .params
@@ -1666,13 +1667,13 @@ fn run<A: Api, T: Args>(def: Def<T>, opts: &Options, salt: u64) -> Check {
         layout: A::LAYOUT,
         name: def.name.to_string(),
         scalar: A::SCALAR,
-        claim: def.claim,
-        status: if failures == 0 {
+        claim: crate::with_defined_note(def.claim, cases, undefined),
+        status: if failures == 0 && crate::enough_defined(cases, undefined) {
             Status::Passed
         } else {
             Status::Failed
         },
-        cases: def.hard.len() + opts.cases,
+        cases,
         undefined,
         failures,
         max_error,

@@ -296,7 +296,8 @@ fn numeric_check(
     let e = &spec.entries[idx];
     let st = compare(spec, idx, layout, lhs, rhs, skip_undefined_lhs, opts, None);
     let status = match (st.failures, table) {
-        (0, _) => Status::Passed,
+        (0, _) if enough_defined(st.cases, st.undefined) => Status::Passed,
+        (0, _) => Status::Failed,
         (_, true) => Status::Finding,
         (_, false) => Status::Failed,
     };
@@ -305,7 +306,7 @@ fn numeric_check(
         layout,
         name: e.name.clone(),
         scalar: "f64",
-        claim,
+        claim: with_defined_note(claim, st.cases, st.undefined),
         status,
         cases: st.cases,
         undefined: st.undefined,
@@ -589,6 +590,23 @@ fn claim_text(spec: &Spec, e: &quatspec_core::Entry, claim: &TExpr) -> String {
     }
 }
 
+/// Whether enough of a check's cases were defined (both sides evaluated) for its passing to
+/// mean something: at least one, and at least a tenth of them. A check below that fails.
+pub fn enough_defined(cases: usize, undefined: usize) -> bool {
+    let defined = cases.saturating_sub(undefined);
+    defined > 0 && defined * 10 >= cases
+}
+
+/// The claim, with a note where too few of its cases were defined (the reason it failed).
+pub fn with_defined_note(claim: String, cases: usize, undefined: usize) -> String {
+    if enough_defined(cases, undefined) {
+        claim
+    } else {
+        let defined = cases.saturating_sub(undefined);
+        format!("{claim} [too few cases defined: {defined} of {cases}]")
+    }
+}
+
 /// Whether any check of the generated code failed.
 pub fn any_failed(checks: &[Check]) -> bool {
     checks.iter().any(|c| c.status == Status::Failed)
@@ -626,5 +644,18 @@ mod tests {
         assert!(same(&eps, &build(TypeConst::Eps, true)));
         assert!(!same(&eps, &build(TypeConst::MinPositive, true)));
         assert!(!same(&eps, &build(TypeConst::Eps, false)));
+    }
+
+    #[test]
+    fn a_check_needs_a_tenth_of_its_cases_defined() {
+        assert!(!enough_defined(10, 10));
+        assert!(!enough_defined(0, 0));
+        assert!(!enough_defined(100, 91));
+        assert!(enough_defined(100, 90));
+        assert_eq!(with_defined_note("c".into(), 100, 90), "c");
+        assert_eq!(
+            with_defined_note("c".into(), 100, 95),
+            "c [too few cases defined: 5 of 100]"
+        );
     }
 }

@@ -33,6 +33,24 @@ fn no_check_of_the_generated_code_fails() {
     assert!(failed.is_empty(), "failed checks:\n{}", failed.join("\n"));
 }
 
+/// A numeric check counts only where enough of its cases were defined, and a passed one kept
+/// within its tolerance.
+#[test]
+fn every_check_had_defined_cases_and_kept_its_tolerance() {
+    for c in run() {
+        assert!(
+            quatspec_verify::enough_defined(c.cases, c.undefined),
+            "{}: {} of {} undefined",
+            c.claim,
+            c.undefined,
+            c.cases
+        );
+        if c.status == Status::Passed {
+            assert!(c.max_error <= c.tolerance, "{}", c.claim);
+        }
+    }
+}
+
 #[test]
 fn every_row_is_checked_on_both_layouts() {
     let checks = run();

@@ -62,10 +62,18 @@ fn every_module_has_the_same_checks() {
             );
         }
     }
-    // Every check ran its cases and kept its tolerance.
+    // Every check ran its hard cases as well as the random ones, most of them defined, and a
+    // check that passed kept within its tolerance.
     for c in &checks {
         assert!(c.cases > 10, "{}", c.claim);
-        assert!(c.tolerance >= 0.0 && c.max_error >= 0.0, "{}", c.claim);
+        assert!(
+            quatspec_verify::enough_defined(c.cases, c.undefined),
+            "{}",
+            c.claim
+        );
+        if c.status == Status::Passed {
+            assert!(c.max_error <= c.tolerance, "{}", c.claim);
+        }
     }
 }
 
@@ -172,10 +180,12 @@ fn the_checks_catch_the_tables_literal_formulas() {
     assert!(failed("slerp", "slerp is finite for q2 = ±q1"));
     assert!(failed("slerp", "slerp(q1, q2, 1) = q2"));
     // The functions left as generated still pass.
-    for c in checks
+    let kept: Vec<_> = checks
         .iter()
         .filter(|c| c.name == "mul" || c.name == "rotate")
-    {
+        .collect();
+    assert!(!kept.is_empty());
+    for c in kept {
         assert_eq!(c.status, Status::Passed, "{}", c.claim);
     }
     // A counterexample shows the inputs in storage order and both sides.
