@@ -169,20 +169,23 @@ fn doc_renders_for_other_specs() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/examples");
     let mut files = Vec::new();
     for kind in ["pass", "run"] {
-        if let Ok(dir) = std::fs::read_dir(root.join(kind)) {
-            files.extend(
-                dir.filter_map(|e| e.ok().map(|e| e.path()))
-                    .filter(|p| p.extension().is_some_and(|x| x == "qspec")),
-            );
-        }
+        let dir = root.join(kind);
+        let entries = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()));
+        files.extend(
+            entries
+                .map(|e| e.unwrap_or_else(|e| panic!("{}: {e}", dir.display())).path())
+                .filter(|p| p.extension().is_some_and(|x| x == "qspec")),
+        );
     }
     files.sort();
+    assert!(files.len() >= 2, "{} example specs", files.len());
     for path in files {
         let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let name = path.display().to_string();
-        let Ok(spec) = quatspec_core::parse_spec_bytes(&name, &bytes) else {
-            continue;
-        };
+        // The pass and run examples are valid specs: one that stops parsing is an error here.
+        let spec = quatspec_core::parse_spec_bytes(&name, &bytes)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         let doc = conventions(&spec, None);
         for piece in doc.split("$`").skip(1) {
             let end = piece
