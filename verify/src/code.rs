@@ -864,6 +864,12 @@ fn finite_difference<A: Api>(
         + w * e_eval(t)
         + 2.0 * gamma(3.0, eps) * w * (1.0 + r)
         + 2.0 * EPS64 * w;
+    // Where the tolerance is not well below the derivative's own size w|q0|, the difference
+    // quotient cannot tell the derivative from 0 (f32 with |ω| below about 1e-4): such a case
+    // shows nothing and counts as undefined. At ω = 0 the case still shows that f does not move.
+    if w > 0.0 && tol >= 0.5 * w {
+        return None;
+    }
     Some(Compared::new(err, tol, &fd, &d))
 }
 
