@@ -533,6 +533,117 @@ fn rotate_norm<A: Api>(&(q, p): &(Q, V)) -> Option<Compared> {
     Some(Compared::new(err, tol, &[norm(&out)], &[np]))
 }
 
+/// A double-double number from an f64, exactly.
+fn dd(x: f64) -> Dd {
+    Dd { hi: x, lo: 0.0 }
+}
+
+/// A bound on the error of the double-double references below, relative to the sizes they
+/// combine: each of their at most 40 operations errs by ≤ 2ε₆₄² of its operands' size.
+const DD_REFERENCE_ERROR: f64 = 80.0 * EPS64 * EPS64;
+
+/// The Hamilton product (i j = k) in double-double, on components in math order (s, x, y, z),
+/// written out here from its definition, independently of the spec and the generated code.
+fn hamilton_dd(a: [Dd; 4], b: [Dd; 4]) -> [Dd; 4] {
+    let t = |i: usize, j: usize| a[i].mul(b[j]);
+    [
+        t(0, 0).sub(t(1, 1)).sub(t(2, 2)).sub(t(3, 3)),
+        t(0, 1).add(t(1, 0)).add(t(2, 3)).sub(t(3, 2)),
+        t(0, 2).sub(t(1, 3)).add(t(2, 0)).add(t(3, 1)),
+        t(0, 3).add(t(1, 2)).sub(t(2, 1)).add(t(3, 0)),
+    ]
+}
+
+/// A quaternion stored in A's layout, as double-double components in math order.
+fn math_dd<A: Api>(q: &Q) -> [Dd; 4] {
+    std::array::from_fn(|c| dd(q[A::LAYOUT.storage_of(c)]))
+}
+
+/// q ⊗ (0, p) ⊗ q* + (1 - |q|²) p in double-double, from [`hamilton_dd`]: the rotation of p
+/// for a unit q, and for a q that is unit only to rounding (|q|² = 1 + η) what the generated
+/// formula p + 2s(v × p) + 2v × (v × p) means exactly (it is q p q* + (1 - |q|²) p).
+fn rotation_reference<A: Api>(q: &Q, p: &V) -> V {
+    let qm = math_dd::<A>(q);
+    let conj = [
+        qm[0],
+        dd(0.0).sub(qm[1]),
+        dd(0.0).sub(qm[2]),
+        dd(0.0).sub(qm[3]),
+    ];
+    let pure = [dd(0.0), dd(p[0]), dd(p[1]), dd(p[2])];
+    let r = hamilton_dd(hamilton_dd(qm, pure), conj);
+    let n2 = qm.iter().fold(dd(0.0), |a, c| a.add(c.mul(*c)));
+    let k = Dd::ONE.sub(n2);
+    std::array::from_fn(|i| r[i + 1].add(k.mul(dd(p[i]))).value())
+}
+
+/// rotate(q, p) = q ⊗ (0, p) ⊗ q*, the sandwich taken with the Hamilton product written out
+/// in double-double ([`rotation_reference`]): the rotation's direction, not only its norm.
+///
+/// The generated error is that of [`rotate_norm`]'s derivation, per component 4γ(3) + 5γ(2)
+/// relative to |p| over terms of total size ≤ |p|(1 + 3|q|²) ≤ 4|p|(1 + |η|): over 3
+/// components √3(4γ(3) + 5γ(2))(1 + |η|)|p|; the reference adds [`DD_REFERENCE_ERROR`].
+fn rotate_sandwich<A: Api>(&(q, p): &(Q, V)) -> Option<Compared> {
+    let out = A::rotate(q, p);
+    let want = rotation_reference::<A>(&q, &p);
+    let np = norm(&p);
+    let err = if np > 0.0 {
+        dist(&out, &want) / np
+    } else {
+        norm(&out)
+    };
+    let tol = SQRT3 * (4.0 * gamma(3.0, A::EPS) + 5.0 * gamma(2.0, A::EPS)) * (1.0 + eta(&q).abs())
+        + DD_REFERENCE_ERROR;
+    Some(Compared::new(err, tol, &out, &want))
+}
+
+/// to_rotation_matrix(q)·p (in double-double) = q ⊗ (0, p) ⊗ q* ([`rotation_reference`]):
+/// R, not Rᵀ, acting on column vectors.
+///
+/// For a q that is unit only to rounding the formula is exactly R = (1 + η)R̂ - ηI, so R p is
+/// the reference. Each entry errs by ≤ δ = 5u over terms scaled by ≤ 1 + 2|η|
+/// ([`rotation_matrix_entry_error`]); a component of R p by ≤ δ Σⱼ|pⱼ| ≤ √3 δ |p|, the vector by
+/// ≤ 3δ|p| = 15u(1 + 2|η|)|p|; the reference adds [`DD_REFERENCE_ERROR`].
+fn rotation_matrix_applies_the_rotation<A: Api>(&(q, p): &(Q, V)) -> Option<Compared> {
+    let r = A::to_rotation_matrix(q);
+    let rp: V = std::array::from_fn(|i| {
+        (0..3)
+            .fold(dd(0.0), |a, j| a.add(dd(r[i][j]).mul(dd(p[j]))))
+            .value()
+    });
+    let want = rotation_reference::<A>(&q, &p);
+    let np = norm(&p);
+    let err = if np > 0.0 {
+        dist(&rp, &want) / np
+    } else {
+        norm(&rp)
+    };
+    let tol = 3.0 * rotation_matrix_entry_error(A::EPS) * (1.0 + 2.0 * eta(&q).abs())
+        + DD_REFERENCE_ERROR;
+    Some(Compared::new(err, tol, &rp, &want))
+}
+
+/// inverse(q) ⊗ q = 1, the product taken with [`hamilton_dd`], for q of every magnitude the
+/// type holds with its inverse (undefined where 1/|q| overflows T).
+///
+/// In the safe range each component is q*ᵢ/|q|² with |q|² to γ(4) and one division: relative
+/// error ≤ γ(5). Outside it r = q/m, r*/(|r|² m): one rounding for r, γ(4) for |r|², one for the
+/// product by m, one for the division: ≤ γ(7). With inverse = q*/|q|² (1 + θᵢ), |θᵢ| ≤ γ(7), the
+/// product is 1 + E ⊗ q with |E| ≤ γ(7)/|q|, so |inverse(q) ⊗ q - 1| ≤ γ(7); the reference adds
+/// [`DD_REFERENCE_ERROR`].
+fn inverse_times_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let inv = A::inverse(q);
+    if A::round(1.0 / norm(&q)).is_infinite() {
+        return None;
+    }
+    let prod = hamilton_dd(math_dd::<A>(&inv), math_dd::<A>(&q));
+    let got: Q = std::array::from_fn(|c| prod[c].value());
+    let one = [1.0, 0.0, 0.0, 0.0];
+    let err = dist(&got, &one);
+    let tol = gamma(7.0, A::EPS) + DD_REFERENCE_ERROR;
+    Some(Compared::new(err, tol, &got, &one))
+}
+
 /// The entry error of to_rotation_matrix(q) for unit q: a diagonal entry 1 - ((2z)z + (2y)y)
 /// has 2 product roundings on terms of total ≤ 2, one for their sum and one for 1 - sum: ≤ 5u;
 /// an off-diagonal (2y)x ∓ (2z)s has terms of total ≤ 1 and 3 roundings: ≤ 3u.
@@ -1924,6 +2035,61 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         },
         opts,
         salt(4),
+    ));
+    let rotate_inputs = || -> Inputs<(Q, V)> {
+        (
+            pairs(&unit_s::<A>(), &vec_s::<A>()),
+            (unit_quat(), vec3(-6.0, 6.0))
+                .prop_map(|(q, p)| (store::<A>(q), round3::<A>(p)))
+                .boxed(),
+        )
+    };
+    let (hard, random) = rotate_inputs();
+    out.push(run::<A, _>(
+        Def {
+            row: 7,
+            name: "rotate",
+            claim: "rotate(q, p) = q ⊗ (0, p) ⊗ q* (Hamilton product written out, double-double), \
+                    relative to |p|; tol √3(4γ(3) + 5γ(2))(1 + |η|)"
+                .into(),
+            params: &["q", "p"],
+            hard,
+            random,
+            eval: rotate_sandwich::<A>,
+        },
+        opts,
+        salt(36),
+    ));
+    let (hard, random) = rotate_inputs();
+    out.push(run::<A, _>(
+        Def {
+            row: 8,
+            name: "to_rotation_matrix",
+            claim: "to_rotation_matrix(q)·p = q ⊗ (0, p) ⊗ q* (double-double), relative to |p|; \
+                    tol 15u(1 + 2|η|)"
+                .into(),
+            params: &["q", "p"],
+            hard,
+            random,
+            eval: rotation_matrix_applies_the_rotation::<A>,
+        },
+        opts,
+        salt(37),
+    ));
+    let (hard, random) = wide_one::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 3,
+            name: "inverse",
+            claim: "inverse(q) ⊗ q = 1 (double-double product), q of every magnitude; tol γ(7)"
+                .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: inverse_times_q::<A>,
+        },
+        opts,
+        salt(38),
     ));
 
     // Row 8: the rotation matrix.
