@@ -174,7 +174,10 @@ fn doc_renders_for_other_specs() {
             .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()));
         files.extend(
             entries
-                .map(|e| e.unwrap_or_else(|e| panic!("{}: {e}", dir.display())).path())
+                .map(|e| {
+                    e.unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+                        .path()
+                })
                 .filter(|p| p.extension().is_some_and(|x| x == "qspec")),
         );
     }
