@@ -105,11 +105,48 @@ impl<'a> Cases<'a> {
         }
     }
 
-    /// The number of hard cases tried before random ones.
-    pub const SPECIAL: usize = 9;
+    /// The number of hard cases tried before random ones: 9 from each type's list, then 3
+    /// where every quaternion after the first is the first (q2 = q1), its negation (q2 = -q1)
+    /// or the first moved by 1e-8 (q2 ≈ q1), the hard pairs of slerp and of any other entry
+    /// of two quaternions.
+    pub const SPECIAL: usize = 12;
+
+    /// The cases of [`Cases::SPECIAL`] taken from each type's list.
+    const LISTED: usize = 9;
 
     /// The arguments (mathematical order) of case `k` for the parameters `params`.
     pub fn args(&mut self, params: &[(Type, bool)], k: usize) -> Vec<Vec<f64>> {
+        let mut args = self.listed_or_random(params, k);
+        if (Self::LISTED..Self::SPECIAL).contains(&k) {
+            let mut quats = (0..params.len()).filter(|&i| params[i].0 == Type::Quat);
+            if let Some(first) = quats.next() {
+                let q = args[first].clone();
+                for j in quats {
+                    // Equal and negated exactly (a unit q stays as it is); moved, then made a
+                    // unit one again where the parameter is.
+                    args[j] = match k - Self::LISTED {
+                        0 => q.clone(),
+                        1 => q.iter().map(|x| -x).collect(),
+                        _ => {
+                            let p: Vec<f64> = q
+                                .iter()
+                                .enumerate()
+                                .map(|(c, x)| x + if c == 1 { 1e-8 } else { 0.0 })
+                                .collect();
+                            if params[j].1 {
+                                unit(&p)
+                            } else {
+                                p
+                            }
+                        }
+                    };
+                }
+            }
+        }
+        args
+    }
+
+    fn listed_or_random(&mut self, params: &[(Type, bool)], k: usize) -> Vec<Vec<f64>> {
         params
             .iter()
             .enumerate()
@@ -117,7 +154,7 @@ impl<'a> Cases<'a> {
                 if ty == Type::Mat3 {
                     // A rotation matrix, from the spec's own row 8.
                     let sp = special(Type::Quat, true);
-                    let q = if k < Self::SPECIAL {
+                    let q = if k < Self::LISTED {
                         sp[(k + i) % sp.len()].clone()
                     } else {
                         random(Type::Quat, true, &mut self.rng)
@@ -129,7 +166,7 @@ impl<'a> Cases<'a> {
                     );
                 }
                 let sp = special(ty, is_unit);
-                if k < Self::SPECIAL && !sp.is_empty() {
+                if k < Self::LISTED && !sp.is_empty() {
                     sp[(k + i) % sp.len()].clone()
                 } else {
                     random(ty, is_unit, &mut self.rng)

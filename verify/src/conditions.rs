@@ -1,12 +1,14 @@
 //! Where a false statement of the table does hold: the finding's `holds_when`.
 //!
 //! The check that failed is run again on inputs restricted by each condition of a fixed
-//! catalogue, built from the entry's parameter types alone (nothing here names an entry), from
-//! the simplest to the most restrictive; the first under which every case agrees is reported.
-//! Since the question is whether the statement holds mathematically there, the cut-off is
-//! sqrt(ε) rather than the rounding bound of the check: near the excluded set the formulas are
-//! ill-conditioned, and their rounding error, though far below any real discrepancy, can exceed
-//! the strict bound.
+//! catalogue, built from the entry's parameter types alone (nothing here names an entry). Of
+//! the filters under which every case agrees, the one that accepts the most cases (the least
+//! restrictive on the audit's inputs; the first of the catalogue on a tie) is reported, and a
+//! projection only where no filter makes the statement hold.
+//! The re-runs first keep the check's own rounding bound; where no condition gets the
+//! statement within it, the question becomes whether it holds mathematically there, with the
+//! cut-off sqrt(ε): near the excluded set the formulas are ill-conditioned, and their rounding
+//! error, though far below any real discrepancy, can exceed the strict bound.
 
 use quatspec_core::Type;
 
@@ -23,6 +25,9 @@ type Shared = std::rc::Rc<dyn Fn(&[Vec<f64>]) -> bool>;
 pub struct Condition {
     pub text: String,
     pub apply: Apply,
+    /// Moves the inputs onto a subset (every quaternion pure) instead of only filtering them:
+    /// it accepts every case yet restricts more than any filter.
+    pub projects: bool,
 }
 
 /// The margin that keeps restricted inputs away from the boundary of the excluded set.
@@ -91,14 +96,41 @@ pub fn catalogue(params: &[(String, Type, bool)]) -> Vec<Condition> {
             out.push(Condition {
                 text,
                 apply: Box::new(move |a: &mut [Vec<f64>]| f(a)),
+                projects: false,
             });
         }
+    }
+    // The first two quaternions, apart: q2 not near -q1, then not near ±q1 (the cosine of
+    // their angle on the unit sphere).
+    let qs: Vec<(usize, &String)> = params
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, t, _))| *t == Type::Quat)
+        .map(|(i, (n, _, _))| (i, n))
+        .collect();
+    if let [(i, a), (j, b), ..] = qs[..] {
+        let cosine = move |x: &[Vec<f64>]| {
+            let d: f64 = x[i].iter().zip(&x[j]).map(|(p, q)| p * q).sum();
+            d / (vnorm(&x[i]) * vnorm(&x[j]))
+        };
+        let m = MARGIN;
+        out.push(Condition {
+            text: format!("{b} not near -{a} (q̂·q̂ ≥ -1 + {m})"),
+            apply: Box::new(move |x: &mut [Vec<f64>]| cosine(x) >= -1.0 + m),
+            projects: false,
+        });
+        out.push(Condition {
+            text: format!("{b} not near ±{a} (|q̂·q̂| ≤ 1 - {m})"),
+            apply: Box::new(move |x: &mut [Vec<f64>]| cosine(x).abs() <= 1.0 - m),
+            projects: false,
+        });
     }
     // Every parameter's strongest restriction at once.
     if strongest.len() > 1 {
         out.push(Condition {
             text: strongest_text.join(", "),
             apply: Box::new(move |a: &mut [Vec<f64>]| strongest.iter().all(|f| f(a))),
+            projects: false,
         });
     }
     // Projections: every quaternion pure (s = 0), renormalized where it is a unit one.
@@ -131,6 +163,7 @@ pub fn catalogue(params: &[(String, Type, bool)]) -> Vec<Condition> {
                 }
                 true
             }),
+            projects: true,
         });
     }
     out

@@ -153,6 +153,19 @@ impl Default for Options {
     }
 }
 
+/// What a numeric comparison of two expansions measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Mode {
+    /// Their values; a case where the left side is not finite and the right one NaN is
+    /// undefined.
+    Values,
+    /// Their values where the left side is finite (a literal form against its function).
+    ValuesWhereLhsFinite,
+    /// Only whether the left side is finite wherever the right one is: a literal form that is
+    /// 0/0 or overflows where its function has a value fails on that part of its domain.
+    LhsFiniteWhereRhsFinite,
+}
+
 /// What one comparison found.
 struct Stats {
     cases: usize,
@@ -174,9 +187,9 @@ fn compare(
     layout: Layout,
     lhs: &Expanded,
     rhs: &Expanded,
-    skip_undefined_lhs: bool,
+    mode: Mode,
     opts: &Options,
-    cond: Option<&conditions::Condition>,
+    cond: Option<(&conditions::Condition, Cutoff)>,
 ) -> Stats {
     let e = &spec.entries[idx];
     let params: Vec<(Type, bool)> = e
@@ -188,8 +201,10 @@ fn compare(
     // A forward error bound for a chain of n roundings of unit-scale values is about n·ε; the
     // two sides are independent chains, so their difference is bounded by (n_lhs + n_rhs)·ε.
     let tolerance = match cond {
-        None => (op_nodes(lhs) + op_nodes(rhs)).max(1) as f64 * f64::EPSILON,
-        Some(_) => f64::EPSILON.sqrt(),
+        None | Some((_, Cutoff::Rounding)) => {
+            (op_nodes(lhs) + op_nodes(rhs)).max(1) as f64 * f64::EPSILON
+        }
+        Some((_, Cutoff::SqrtEps)) => f64::EPSILON.sqrt(),
     };
     let mut cases = Cases::new(spec, opts.seed ^ (idx as u64) << 8 ^ layout as u64);
     let (mut accepted, mut undefined, mut failures, mut max_error) = (0, 0, 0, 0.0f64);
@@ -197,7 +212,7 @@ fn compare(
     let total = Cases::SPECIAL + opts.cases;
     for k in 0..total {
         let mut args = cases.args(&params, k);
-        if let Some(c) = cond {
+        if let Some((c, _)) = cond {
             if !(c.apply)(&mut args) {
                 continue;
             }
@@ -211,11 +226,18 @@ fn compare(
         let a = eval(&lhs.graph, &lhs.outputs, &stored);
         let b = eval(&rhs.graph, &rhs.outputs, &stored);
         let a_undefined = a.iter().any(|x| !x.is_finite());
-        if a_undefined && (skip_undefined_lhs || b.iter().any(|x| x.is_nan())) {
+        let err = match mode {
+            Mode::Values if a_undefined && b.iter().any(|x| x.is_nan()) => None,
+            Mode::Values => Some(error(&a, &b)),
+            Mode::ValuesWhereLhsFinite if a_undefined => None,
+            Mode::ValuesWhereLhsFinite => Some(error(&a, &b)),
+            Mode::LhsFiniteWhereRhsFinite if b.iter().any(|x| !x.is_finite()) => None,
+            Mode::LhsFiniteWhereRhsFinite => Some(if a_undefined { f64::INFINITY } else { 0.0 }),
+        };
+        let Some(err) = err else {
             undefined += 1;
             continue;
-        }
-        let err = error(&a, &b);
+        };
         max_error = max_error.max(err);
         if err > tolerance {
             failures += 1;
@@ -244,15 +266,17 @@ fn compare(
     }
 }
 
-/// The first condition of the catalogue under which the comparison has no failure (on at
-/// least a tenth of the cases, and 50 at the least, so that it is not vacuous).
+/// The least restrictive condition of the catalogue under which the comparison has no failure
+/// (on at least a tenth of the cases, and 50 at the least, so that it is not vacuous): of the
+/// filters the one that accepts the most cases, else the first projection; within the check's
+/// rounding bound where a condition gets there, else within sqrt(ε).
 fn holds_when(
     spec: &Spec,
     idx: usize,
     layout: Layout,
     lhs: &Expanded,
     rhs: &Expanded,
-    skip_undefined_lhs: bool,
+    mode: Mode,
     opts: &Options,
 ) -> Option<String> {
     let e = &spec.entries[idx];
@@ -263,19 +287,41 @@ fn holds_when(
         .map(|(i, p)| (p.name.clone(), p.ty, e.unit.contains(&i)))
         .collect();
     let need = (opts.cases / 10).max(50);
-    conditions::catalogue(&params).into_iter().find_map(|c| {
-        let st = compare(
-            spec,
-            idx,
-            layout,
-            lhs,
-            rhs,
-            skip_undefined_lhs,
-            opts,
-            Some(&c),
-        );
-        (st.failures == 0 && st.accepted - st.undefined >= need).then_some(c.text)
-    })
+    let catalogue = conditions::catalogue(&params);
+    // Within the check's own rounding bound first; where no condition gets there (the
+    // formulas are ill-conditioned next to the excluded set), within sqrt(ε).
+    [Cutoff::Rounding, Cutoff::SqrtEps]
+        .into_iter()
+        .find_map(|cutoff| {
+            // (accepted cases, condition) for every condition under which the statement holds.
+            let holding: Vec<(usize, &conditions::Condition)> = catalogue
+                .iter()
+                .filter_map(|c| {
+                    let st = compare(spec, idx, layout, lhs, rhs, mode, opts, Some((c, cutoff)));
+                    (st.failures == 0 && st.accepted - st.undefined >= need)
+                        .then_some((st.accepted, c))
+                })
+                .collect();
+            let widest_filter = holding.iter().filter(|(_, c)| !c.projects).fold(
+                None,
+                |best: Option<&(usize, &conditions::Condition)>, x| match best {
+                    Some(b) if b.0 >= x.0 => Some(b),
+                    _ => Some(x),
+                },
+            );
+            widest_filter
+                .or_else(|| holding.iter().find(|(_, c)| c.projects))
+                .map(|(_, c)| c.text.clone())
+        })
+}
+
+/// The tolerance of a re-run of a check under a condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Cutoff {
+    /// The check's own rounding bound.
+    Rounding,
+    /// sqrt(ε): whether the statement holds mathematically there.
+    SqrtEps,
 }
 
 /// A numeric check of the spec's expansions, `lhs` against `rhs`: a failure is a finding when
@@ -288,13 +334,13 @@ fn numeric_check(
     layout: Layout,
     lhs: &Expanded,
     rhs: &Expanded,
-    skip_undefined_lhs: bool,
+    mode: Mode,
     table: bool,
     claim: String,
     opts: &Options,
 ) -> Check {
     let e = &spec.entries[idx];
-    let st = compare(spec, idx, layout, lhs, rhs, skip_undefined_lhs, opts, None);
+    let st = compare(spec, idx, layout, lhs, rhs, mode, opts, None);
     let status = match (st.failures, table) {
         (0, _) if enough_defined(st.cases, st.undefined) => Status::Passed,
         (0, _) => Status::Failed,
@@ -315,7 +361,7 @@ fn numeric_check(
         tolerance: st.tolerance,
         counterexample: st.counterexample,
         holds_when: (status == Status::Finding)
-            .then(|| holds_when(spec, idx, layout, lhs, rhs, skip_undefined_lhs, opts))
+            .then(|| holds_when(spec, idx, layout, lhs, rhs, mode, opts))
             .flatten(),
     }
 }
@@ -334,8 +380,17 @@ pub fn audit(spec: &Spec, opts: &Options) -> Vec<Check> {
                 let rhs = expand_with(spec, idx, layout, claim);
                 let text = format!("{} equals {}", e.name, claim_text(spec, e, claim));
                 let exact = exact_check(spec, idx, layout, claim, table, &text);
-                let numeric =
-                    numeric_check(spec, idx, layout, &lhs, &rhs, false, table, text, opts);
+                let numeric = numeric_check(
+                    spec,
+                    idx,
+                    layout,
+                    &lhs,
+                    &rhs,
+                    Mode::Values,
+                    table,
+                    text,
+                    opts,
+                );
                 if let Some(mut c) = exact {
                     c.holds_when.clone_from(&numeric.holds_when);
                     // A polynomial that is not zero is nonzero almost everywhere, so the numeric
@@ -368,7 +423,30 @@ pub fn audit(spec: &Spec, opts: &Options) -> Vec<Check> {
                                 e.name, public
                             );
                             out.push(numeric_check(
-                                spec, idx, layout, &lhs, &rhs, true, true, claim, opts,
+                                spec,
+                                idx,
+                                layout,
+                                &lhs,
+                                &rhs,
+                                Mode::ValuesWhereLhsFinite,
+                                true,
+                                claim,
+                                opts,
+                            ));
+                            let claim = format!(
+                                "the table's {} is finite wherever the generated {} is",
+                                e.name, public
+                            );
+                            out.push(numeric_check(
+                                spec,
+                                idx,
+                                layout,
+                                &lhs,
+                                &rhs,
+                                Mode::LhsFiniteWhereRhsFinite,
+                                true,
+                                claim,
+                                opts,
                             ));
                         }
                     }

@@ -85,6 +85,32 @@ fn the_tables_false_statements_are_found() {
         // Row 9: q from R divides by 4s = 0 at half turns and gives -q for s < 0.
         assert!(found("from_rotation_matrix_recovers", layout));
     }
+    // Where the table's formula has no value (0/0) and the generated function has one.
+    let undefined = |name: &str, layout: Layout| {
+        checks.iter().find(|c| {
+            c.name == name
+                && c.layout == layout
+                && c.status == Status::Finding
+                && c.claim.contains("is finite wherever")
+        })
+    };
+    for layout in Layout::ALL {
+        for (name, holds) in [
+            ("from_rotation_vector_as_written", "‖phi‖ ≥ 0.01"),
+            ("step_as_written", "‖omega‖ ≥ 0.01"),
+            ("integrate_as_written", "‖omega‖ ≥ 0.01"),
+            ("pow_as_written", "‖q.v‖ ≥ 0.01"),
+            ("exp_as_written", "‖q.v‖ ≥ 0.01"),
+            ("slerp_as_written", "q2 not near ±q1 (|q̂·q̂| ≤ 1 - 0.01)"),
+        ] {
+            let c = undefined(name, layout).unwrap_or_else(|| panic!("{name}: no finding"));
+            assert_eq!(c.holds_when.as_deref(), Some(holds), "{name}");
+        }
+        assert!(undefined("from_rotation_matrix_as_written", layout).is_some());
+        // The table's rotation and product forms have values wherever the functions do.
+        assert!(undefined("rotate_as_written", layout).is_none());
+        assert!(undefined("inverse_as_written", layout).is_none());
+    }
     // Where a statement holds is found by the checks too: row 5 for pure quaternions.
     let cross = checks
         .iter()
