@@ -492,7 +492,7 @@ fn exact_check(
         status,
         cases: 1,
         undefined: 0,
-        failures: 0,
+        failures: usize::from(status != Status::Proved),
         max_error: 0.0,
         tolerance: 0.0,
         counterexample: None,
