@@ -121,6 +121,12 @@ pub trait Api: 'static {
     fn left_matrix(a: Q) -> M4;
     fn right_matrix(b: Q) -> M4;
     fn rotate(q: Q, p: V) -> V;
+    fn rotate_inverse(q: Q, p: V) -> V;
+    fn normalize(q: Q) -> Q;
+    fn try_normalize(q: Q) -> Option<Q>;
+    fn try_inverse(q: Q) -> Option<Q>;
+    fn from_rotation_vector(phi: V) -> Q;
+    fn to_rotation_vector(q: Q) -> V;
     fn to_rotation_matrix(q: Q) -> M3;
     fn from_rotation_matrix(m: M3) -> Q;
     fn derivative(q: Q, omega: V) -> Q;
@@ -166,6 +172,24 @@ macro_rules! api {
             }
             fn rotate(q: Q, p: V) -> V {
                 up(quatspec::$l::$t::rotate(dn(q), dn(p)))
+            }
+            fn rotate_inverse(q: Q, p: V) -> V {
+                up(quatspec::$l::$t::rotate_inverse(dn(q), dn(p)))
+            }
+            fn normalize(q: Q) -> Q {
+                up(quatspec::$l::$t::normalize(dn(q)))
+            }
+            fn try_normalize(q: Q) -> Option<Q> {
+                quatspec::$l::$t::try_normalize(dn(q)).map(up)
+            }
+            fn try_inverse(q: Q) -> Option<Q> {
+                quatspec::$l::$t::try_inverse(dn(q)).map(up)
+            }
+            fn from_rotation_vector(phi: V) -> Q {
+                up(quatspec::$l::$t::from_rotation_vector(dn(phi)))
+            }
+            fn to_rotation_vector(q: Q) -> V {
+                up(quatspec::$l::$t::to_rotation_vector(dn(q)))
             }
             fn to_rotation_matrix(q: Q) -> M3 {
                 up3x3(quatspec::$l::$t::to_rotation_matrix(dn(q)))
@@ -642,6 +666,134 @@ fn inverse_times_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let err = dist(&got, &one);
     let tol = gamma(7.0, A::EPS) + DD_REFERENCE_ERROR;
     Some(Compared::new(err, tol, &got, &one))
+}
+
+/// The quaternion conjugate of one stored in A's layout: its vector components negated.
+fn conjugate_stored<A: Api>(q: &Q) -> Q {
+    let mut c = *q;
+    for k in 1..4 {
+        let i = A::LAYOUT.storage_of(k);
+        c[i] = -c[i];
+    }
+    c
+}
+
+/// rotate_inverse(q, p) = q* ⊗ (0, p) ⊗ q ([`rotation_reference`] of the conjugate). The code is
+/// p - s t + v × t with t = 2(v × p): rotate's steps with s, v of q* (negations are exact), so
+/// the bound of [`rotate_sandwich`].
+fn rotate_inverse_sandwich<A: Api>(&(q, p): &(Q, V)) -> Option<Compared> {
+    let out = A::rotate_inverse(q, p);
+    let want = rotation_reference::<A>(&conjugate_stored::<A>(&q), &p);
+    let np = norm(&p);
+    let err = if np > 0.0 {
+        dist(&out, &want) / np
+    } else {
+        norm(&out)
+    };
+    let tol = SQRT3 * (4.0 * gamma(3.0, A::EPS) + 5.0 * gamma(2.0, A::EPS)) * (1.0 + eta(&q).abs())
+        + DD_REFERENCE_ERROR;
+    Some(Compared::new(err, tol, &out, &want))
+}
+
+/// normalize(q) = q/|q| for q of every magnitude the type holds, subnormal components and
+/// |q|² past the largest finite number included (|q| measured exactly, [`norm`]).
+///
+/// Inside the safe range each component is qᵢ (1/√n2) with n2 = |q|²(1 + θ), |θ| ≤ γ(4) (four
+/// squares and three sums of positive terms): √ halves θ and adds u, the reciprocal and the
+/// product a u each, so the relative error per component, and of the vector against |q̂| = 1,
+/// is ≤ γ(4)/2 + γ(3). Outside it q is first scaled by a power of two k, exactly but for
+/// components that fall below the smallest normal number when k < 1, each off by at most
+/// 2^-150 (f32) or 2^-1075 (f64) against |k q| ≥ 2^-42 (f32) or 2^-461 (f64), which is below u²;
+/// then the same steps. The reference w/|w| with w = q/2^k exact (f64, |w| to 1.5 ε₆₄, the
+/// quotient to ε₆₄/2) adds 2 ε₆₄.
+fn normalize_direction<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let out = A::normalize(q);
+    if !(norm(&q) > 0.0 && finite(&q)) {
+        // Zero and non-finite q have no direction (normalize gives NaN there, as documented).
+        return None;
+    }
+    // q scaled exactly by a power of two first: |q| itself may be a subnormal of few bits.
+    let k = pow2_scale(&q);
+    let w: Q = q.map(|x| x / k);
+    let n = norm(&w);
+    let want: Q = w.map(|x| x / n);
+    let err = dist(&out, &want);
+    let u = A::EPS / 2.0;
+    let tol = gamma(4.0, A::EPS) / 2.0 + gamma(3.0, A::EPS) + u * u + 2.0 * EPS64;
+    Some(Compared::new(err, tol, &out, &want))
+}
+
+/// try_normalize(q) is `None` exactly where |q| is 0 or not finite in T (|q| measured exactly
+/// and rounded to T), and `Some(normalize(q))` bit for bit elsewhere.
+fn try_normalize_guard<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    guarded::<A>(A::try_normalize(q), A::normalize(q), &q)
+}
+
+/// try_inverse(q): `None` exactly where |q| is 0 or not finite in T, else `Some(inverse(q))` bit
+/// for bit.
+fn try_inverse_guard<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    guarded::<A>(A::try_inverse(q), A::inverse(q), &q)
+}
+
+/// A checked function's result against its guard "|q| finite and nonzero" and its unchecked
+/// function: error 0 or ∞. Where |q| rounds to T's largest finite number or to infinity within
+/// a unit of T of the boundary, the generated norm may round either way: undefined.
+fn guarded<A: Api>(got: Option<Q>, unchecked: Q, q: &Q) -> Option<Compared> {
+    let n = norm(q);
+    let in_t = A::round(n);
+    let near_overflow = in_t.is_finite() && !A::round(n * (1.0 + 2.0 * A::EPS)).is_finite();
+    if near_overflow {
+        return None;
+    }
+    let want_some = in_t.is_finite() && n > 0.0;
+    let ok = match got {
+        Some(r) => {
+            want_some
+                && r.iter()
+                    .zip(&unchecked)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+        }
+        None => !want_some,
+    };
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    Some(Compared::new(
+        if ok { 0.0 } else { f64::INFINITY },
+        0.0,
+        &[flag(got.is_some())],
+        &[flag(want_some)],
+    ))
+}
+
+/// to_rotation_vector(q) = to_rotation_vector(-q), bit for bit up to the sign of zero: the
+/// code's sign and direction both flip with q.
+fn rotation_vector_of_minus_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let a = A::to_rotation_vector(q);
+    let b = A::to_rotation_vector(neg(q));
+    Some(exactly(&a, &b))
+}
+
+/// |to_rotation_vector(q)| ≤ π, and from_rotation_vector(to_rotation_vector(q)) = ±q, for unit q.
+///
+/// Write q = ±(cos α, sin α û), α = atan2(|v|, |s|) in [0, π/2]. |v| comes with relative
+/// error ≤ 2.5u (√ of a sum of three squares), which moves α by ≤ |s||v| 2.5u ≤ 1.25u; atan2
+/// adds ≤ 1 ulp ≤ 2u α; the direction û ≤ 3.5u, the product θ û one u more. So |φ| ≤ 2α̂(1 + 4.5u)
+/// ≤ π + 2(1.25u + πu) + 4.5πu < π + 20u, the first claim's tolerance. Back, |φ| gains 2.5u
+/// relative (≤ 2.5πu/2 in the half angle), cos and sin ≤ 1 ulp each (2u), the quotient and the
+/// product 2u: the half angle is off by ≤ e = 1.25u + πu + 4.5πu/2 + 2.5πu/2 ≤ 15u, the scalar
+/// part by ≤ e + 2u, the vector part by ≤ e + 2u + 3.5u + 2u, in all ≤ √(17² + 22.5²) u < 29u;
+/// a q that is unit only to rounding adds |η|/2, and the result's distance to q is measured
+/// exactly up to ε₆₄.
+fn rotation_vector_round_trip<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let phi = A::to_rotation_vector(q);
+    let back = A::from_rotation_vector(phi);
+    let u = A::EPS / 2.0;
+    let over = norm(&phi) - std::f64::consts::PI;
+    let err = nmin(dist(&back, &q), dist(&back, &neg(q)));
+    let tol = 29.0 * u + eta(&q).abs() / 2.0 + 2.0 * EPS64;
+    // Both claims in one error: the round trip's distance, and any excess of |φ| over π + 20u
+    // (which would make the error infinite).
+    let err = if over > 20.0 * u { f64::INFINITY } else { err };
+    Some(Compared::new(err, tol, &back, &q))
 }
 
 /// The entry error of to_rotation_matrix(q) for unit q: a diagonal entry 1 - ((2z)z + (2y)y)
@@ -1897,6 +2049,39 @@ fn wide_exp10<A: Api>() -> f64 {
     }
 }
 
+/// T's largest finite number and its smallest subnormal one, as f64.
+fn t_limits<A: Api>() -> (f64, f64) {
+    if A::EPS > 1e-10 {
+        (f32::MAX as f64, f32::from_bits(1) as f64)
+    } else {
+        (f64::MAX, f64::from_bits(1))
+    }
+}
+
+/// [`wide_one`]'s inputs and, as hard cases, the ends of T: subnormal components (the least
+/// one alone, and beside a normal one), components at the largest finite number (one, and all
+/// four, where |q|² and |q| overflow T), zero, and infinite and NaN components.
+fn extreme_one<A: Api>() -> Inputs<(Q,)> {
+    let (hard, random) = wide_one::<A>();
+    let (max, tiny) = t_limits::<A>();
+    let mut hard = hard;
+    hard.extend(
+        [
+            [tiny, 0.0, 0.0, 0.0],
+            [0.0, -tiny, 0.0, 3.0 * tiny],
+            [tiny, 1e-30, 0.0, 0.0],
+            [0.0, 0.0, max, 0.0],
+            [max, -max, max, -max],
+            [0.5 * max, 0.0, 0.0, -0.5 * max],
+            [0.0; 4],
+            [f64::INFINITY, 0.0, 0.0, 0.0],
+            [1.0, f64::NAN, 0.0, 0.0],
+        ]
+        .map(|q| (store::<A>(q),)),
+    );
+    (hard, random)
+}
+
 /// Nonzero q of magnitude 10^-wide..10^wide, with the hard cases scaled to both ends.
 fn wide_one<A: Api>() -> Inputs<(Q,)> {
     let e = wide_exp10::<A>();
@@ -2090,6 +2275,98 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         },
         opts,
         salt(38),
+    ));
+    let (hard, random) = extreme_one::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 3,
+            name: "try_inverse",
+            claim: "try_inverse(q) is None exactly where |q| is 0 or not finite in T, else \
+                    Some(inverse(q)) bit for bit"
+                .into(),
+            params: &["q"],
+            hard: hard.clone(),
+            random: random.clone(),
+            eval: try_inverse_guard::<A>,
+        },
+        opts,
+        salt(39),
+    ));
+    out.push(run::<A, _>(
+        Def {
+            row: 2,
+            name: "normalize",
+            claim: "normalize(q) = q/|q| for every finite nonzero q, subnormal and overflowing \
+                    |q|² included; tol γ(4)/2 + γ(3) + u² + 2ε₆₄"
+                .into(),
+            params: &["q"],
+            hard: hard.clone(),
+            random: random.clone(),
+            eval: normalize_direction::<A>,
+        },
+        opts,
+        salt(40),
+    ));
+    out.push(run::<A, _>(
+        Def {
+            row: 2,
+            name: "try_normalize",
+            claim: "try_normalize(q) is None exactly where |q| is 0 or not finite in T, else \
+                    Some(normalize(q)) bit for bit"
+                .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: try_normalize_guard::<A>,
+        },
+        opts,
+        salt(41),
+    ));
+    let (hard, random) = rotate_inputs();
+    out.push(run::<A, _>(
+        Def {
+            row: 7,
+            name: "rotate_inverse",
+            claim: "rotate_inverse(q, p) = q* ⊗ (0, p) ⊗ q (double-double), relative to |p|; \
+                    tol √3(4γ(3) + 5γ(2))(1 + |η|)"
+                .into(),
+            params: &["q", "p"],
+            hard,
+            random,
+            eval: rotate_inverse_sandwich::<A>,
+        },
+        opts,
+        salt(42),
+    ));
+    let (hard, random) = unit_one::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 13,
+            name: "to_rotation_vector",
+            claim: "to_rotation_vector(q) = to_rotation_vector(-q) bit for bit".into(),
+            params: &["q"],
+            hard: hard.clone(),
+            random: random.clone(),
+            eval: rotation_vector_of_minus_q::<A>,
+        },
+        opts,
+        salt(43),
+    ));
+    out.push(run::<A, _>(
+        Def {
+            row: 13,
+            name: "to_rotation_vector",
+            claim:
+                "|to_rotation_vector(q)| ≤ π + 20u and from_rotation_vector(to_rotation_vector(q)) \
+                    = ±q, unit q; tol 29u + |η|/2"
+                    .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: rotation_vector_round_trip::<A>,
+        },
+        opts,
+        salt(44),
     ));
 
     // Row 8: the rotation matrix.

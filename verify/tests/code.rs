@@ -116,6 +116,24 @@ impl Api for Literal {
     fn rotate(q: Q, p: V) -> V {
         SvF64::rotate(q, p)
     }
+    fn rotate_inverse(q: Q, p: V) -> V {
+        SvF64::rotate_inverse(q, p)
+    }
+    fn normalize(q: Q) -> Q {
+        SvF64::normalize(q)
+    }
+    fn try_normalize(q: Q) -> Option<Q> {
+        SvF64::try_normalize(q)
+    }
+    fn try_inverse(q: Q) -> Option<Q> {
+        SvF64::try_inverse(q)
+    }
+    fn from_rotation_vector(phi: V) -> Q {
+        quatspec::sv::f64::table::from_rotation_vector_as_written(phi)
+    }
+    fn to_rotation_vector(q: Q) -> V {
+        SvF64::to_rotation_vector(q)
+    }
     fn to_rotation_matrix(q: Q) -> [[f64; 3]; 3] {
         SvF64::to_rotation_matrix(q)
     }
@@ -179,6 +197,8 @@ fn the_checks_catch_the_tables_literal_formulas() {
     // The slerp as written is 0/0 at q2 = q1.
     assert!(failed("slerp", "slerp is finite for q2 = ±q1"));
     assert!(failed("slerp", "slerp(q1, q2, 1) = q2"));
+    // The rotation vector's axis as written is 0/0 at phi = 0 (the identity's round trip).
+    assert!(failed("to_rotation_vector", "|to_rotation_vector(q)| ≤ π"));
     // The functions left as generated still pass.
     let kept: Vec<_> = checks
         .iter()
