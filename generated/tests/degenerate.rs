@@ -92,7 +92,10 @@ fn tiny_and_huge_quaternions_normalize_accurately() {
     // In f32 too, where ‖q‖² underflows already at 1e-20.
     let q = [3e-30f32, 4e-30, 0.0, 12e-30];
     let n = s32::normalize(q);
-    assert!((n[3] - 12.0 / 13.0).abs() <= 4.0 * f32::EPSILON, "{n:?}");
+    let want32 = [3.0f32 / 13.0, 4.0 / 13.0, 0.0, 12.0 / 13.0];
+    for (got, want) in n.iter().zip(want32) {
+        assert!((got - want).abs() <= 4.0 * f32::EPSILON, "{n:?}");
+    }
     // Subnormal components and components near the largest finite number, exactly
     // (3, 4, 0, 12) times a power of two, so the input has all its bits: the scaled path must
     // give the same unit quaternion.
@@ -383,6 +386,25 @@ fn exp_is_right_for_every_size_of_v() {
         123,
         [0.0f32, -3.0, 2.0, -80.0, 40.0]
     );
+}
+
+/// The sampled form of the exhaustive test below, in every run: every 4099th f32 from the
+/// least positive one to √(largest f32), the floats nearest kπ for k up to 10⁵ and their
+/// neighbours (where sin n is smallest), and the exhaustive run's least value, at
+/// n = 9.1696136e17 (|sin n / n| = 8.69e-26).
+#[test]
+fn sin_n_over_n_is_normal_on_a_sample_of_f32_n() {
+    let top = f32::MAX.sqrt().to_bits();
+    let mut ns: Vec<f32> = (1..=top).step_by(4099).map(f32::from_bits).collect();
+    for k in 1..=100_000u32 {
+        let n = (f64::from(k) * std::f64::consts::PI) as f32;
+        ns.extend([n.next_down(), n, n.next_up()]);
+    }
+    ns.push(9.169_613_6e17);
+    for n in ns {
+        let q = (n.sin() / n).abs();
+        assert!(q >= f32::MIN_POSITIVE, "sin n / n = {q:e} at n = {n:e}");
+    }
 }
 
 /// exp's choice of arm (the spec's `exp`) rests on sin n / n being a normal number wherever
