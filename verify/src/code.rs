@@ -608,15 +608,18 @@ fn rotation_reference<A: Api>(q: &Q, p: &V) -> V {
 /// relative to |p| over terms of total size ≤ |p|(1 + 3|q|²) ≤ 4|p|(1 + |η|): over 3
 /// components √3(4γ(3) + 5γ(2))(1 + |η|)|p|; the reference adds [`DD_REFERENCE_ERROR`].
 fn rotate_sandwich<A: Api>(&(q, p): &(Q, V)) -> Option<Compared> {
-    let out = A::rotate(q, p);
-    let want = rotation_reference::<A>(&q, &p);
-    let np = norm(&p);
+    sandwich::<A>(A::rotate(q, p), rotation_reference::<A>(&q, &p), &q, &p)
+}
+
+/// A rotated vector against its reference, relative to |p|, with rotate's bound.
+fn sandwich<A: Api>(out: V, want: V, q: &Q, p: &V) -> Option<Compared> {
+    let np = norm(p);
     let err = if np > 0.0 {
         dist(&out, &want) / np
     } else {
         norm(&out)
     };
-    let tol = SQRT3 * (4.0 * gamma(3.0, A::EPS) + 5.0 * gamma(2.0, A::EPS)) * (1.0 + eta(&q).abs())
+    let tol = SQRT3 * (4.0 * gamma(3.0, A::EPS) + 5.0 * gamma(2.0, A::EPS)) * (1.0 + eta(q).abs())
         + DD_REFERENCE_ERROR;
     Some(Compared::new(err, tol, &out, &want))
 }
@@ -682,17 +685,8 @@ fn conjugate_stored<A: Api>(q: &Q) -> Q {
 /// p - s t + v × t with t = 2(v × p): rotate's steps with s, v of q* (negations are exact), so
 /// the bound of [`rotate_sandwich`].
 fn rotate_inverse_sandwich<A: Api>(&(q, p): &(Q, V)) -> Option<Compared> {
-    let out = A::rotate_inverse(q, p);
     let want = rotation_reference::<A>(&conjugate_stored::<A>(&q), &p);
-    let np = norm(&p);
-    let err = if np > 0.0 {
-        dist(&out, &want) / np
-    } else {
-        norm(&out)
-    };
-    let tol = SQRT3 * (4.0 * gamma(3.0, A::EPS) + 5.0 * gamma(2.0, A::EPS)) * (1.0 + eta(&q).abs())
-        + DD_REFERENCE_ERROR;
-    Some(Compared::new(err, tol, &out, &want))
+    sandwich::<A>(A::rotate_inverse(q, p), want, &q, &p)
 }
 
 /// normalize(q) = q/|q| for q of every magnitude the type holds, subnormal components and

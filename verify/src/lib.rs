@@ -416,38 +416,28 @@ pub fn audit(spec: &Spec, opts: &Options) -> Vec<Check> {
                         for layout in Layout::ALL {
                             let lhs = expand_entry(spec, idx, layout);
                             let rhs = expand_entry(spec, pidx, layout);
-                            // Where the table's form disagrees it is the table's form that
-                            // fails: the generated function is checked on its own elsewhere.
-                            let claim = format!(
-                                "the table's {} agrees with the generated {} where it is finite",
-                                e.name, public
-                            );
-                            out.push(numeric_check(
-                                spec,
-                                idx,
-                                layout,
-                                &lhs,
-                                &rhs,
-                                Mode::ValuesWhereLhsFinite,
-                                true,
-                                claim,
-                                opts,
-                            ));
-                            let claim = format!(
-                                "the table's {} is finite wherever the generated {} is",
-                                e.name, public
-                            );
-                            out.push(numeric_check(
-                                spec,
-                                idx,
-                                layout,
-                                &lhs,
-                                &rhs,
-                                Mode::LhsFiniteWhereRhsFinite,
-                                true,
-                                claim,
-                                opts,
-                            ));
+                            // Where the table's form disagrees or has no value it is the
+                            // table's form that fails: the generated function is checked on
+                            // its own elsewhere.
+                            for (mode, claim) in [
+                                (
+                                    Mode::ValuesWhereLhsFinite,
+                                    "agrees with the generated {} where it is finite",
+                                ),
+                                (
+                                    Mode::LhsFiniteWhereRhsFinite,
+                                    "is finite wherever the generated {} is",
+                                ),
+                            ] {
+                                let claim = format!(
+                                    "the table's {} {}",
+                                    e.name,
+                                    claim.replace("{}", public)
+                                );
+                                out.push(numeric_check(
+                                    spec, idx, layout, &lhs, &rhs, mode, true, claim, opts,
+                                ));
+                            }
                         }
                     }
                 }
