@@ -279,6 +279,12 @@ fn main() {
 
 #[test]
 fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
+    // Elsewhere the generated code takes its scalar bodies, and the comparison would be of the
+    // scalar code with itself: say so instead of passing.
+    if !cfg!(all(target_arch = "x86_64", target_feature = "sse2")) {
+        eprintln!("skipped: the SSE2 bodies are compiled only on x86-64");
+        return;
+    }
     for layout in ["sv", "vs"] {
         let dir = scratch(&format!("lanes_{layout}"));
         let functions = "mul,step,integrate,slerp,slerp_shortest";
