@@ -1,5 +1,6 @@
-//! Inputs for numeric checks: the hard cases first (identity, half turns, zero vectors, zero
-//! scalars), then random ones. Values are in mathematical order; [`store`] lays them out.
+//! Inputs for numeric checks: the hard cases first (identity, half turns and a near one, zero
+//! vectors, zero scalars), then random ones. Values are in mathematical order; [`store`] lays
+//! them out.
 
 use quatspec_core::expand::{expand_entry, Expanded};
 use quatspec_core::{Layout, Spec, Type};
@@ -41,6 +42,8 @@ fn special(ty: Type, is_unit: bool) -> Vec<Vec<f64>> {
                 vec![h, 0.0, 0.0, -h],
                 vec![(1e-9f64).cos(), (1e-9f64).sin(), 0.0, 0.0],
                 vec![-0.5, 0.5, -0.5, 0.5],
+                // A near half turn: s = sin 1e-9.
+                vec![(1e-9f64).sin(), 0.0, (1e-9f64).cos(), 0.0],
             ];
             if !is_unit {
                 v.push(vec![2.0, 0.0, 0.0, 0.0]);
