@@ -426,3 +426,69 @@ fn sin_n_over_n_is_normal_for_every_f32_n_whose_square_is_finite() {
     eprintln!("least |sin n / n| = {:e} at n = {:e}", least.0, least.1);
     assert!(least.0 >= f32::MIN_POSITIVE, "{least:?}");
 }
+
+/// Within `ulps` units in the last place of the largest |want| (absolute below it).
+fn near<T: Into<f64> + Copy>(got: &[T], want: &[f64], eps: f64, ulps: f64) -> bool {
+    let scale = want.iter().fold(0.0f64, |a, w| a.max(w.abs()));
+    got.iter()
+        .zip(want)
+        .all(|(g, w)| ((*g).into() - w).abs() <= ulps * eps * scale)
+}
+
+/// log, pow, to_rotation_vector and inverse where every component is subnormal and where ‖q‖
+/// exceeds the largest finite number (components finite), with results known in closed form:
+/// q = (3, 4, 0, 4) times the least subnormal (‖v‖ = 4√2 and ‖q‖ = √41 times it, neither
+/// representable: formed as they are they keep a few bits), half angle atan2(4√2, 3) about
+/// (1, 0, 1)/√2; and q = (1, 1, 1, 1) 2^e at the top exponent e (‖q‖ = 2^(e+1) overflows),
+/// half angle π/3 about (1, 1, 1)/√3.
+macro_rules! extremes {
+    ($t:ident, $m:ident, $least:expr, $top:expr) => {{
+        let eps = $t::EPSILON as f64;
+        let least: f64 = $least;
+        let top: i32 = $top;
+        let ln2 = std::f64::consts::LN_2;
+        let tiny = [3.0, 4.0, 0.0, 4.0].map(|x| (x * least) as $t);
+        let a = (32.0f64).sqrt().atan2(3.0);
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let ln_tiny = 0.5 * (41.0f64).ln() + least.log2() * ln2;
+        let big = [pow2(top); 4].map(|x| x as $t);
+        let b = std::f64::consts::FRAC_PI_3;
+        let k = 1.0 / (3.0f64).sqrt();
+        let ln_big = f64::from(top + 1) * ln2;
+        // log q = (ln ‖q‖, half angle times the axis).
+        let want = [ln_tiny, a * h, 0.0, a * h];
+        let got = $m::log(tiny);
+        assert!(near(&got, &want, eps, 4.0), "log of subnormal q: {got:?}, want {want:?}");
+        let want = [ln_big, b * k, b * k, b * k];
+        let got = $m::log(big);
+        assert!(near(&got, &want, eps, 4.0), "log of huge q: {got:?}, want {want:?}");
+        // The rotation vector: twice the half angle along the axis.
+        let got = $m::to_rotation_vector(tiny);
+        let want = [2.0 * a * h, 0.0, 2.0 * a * h];
+        assert!(near(&got, &want, eps, 4.0), "rotation vector of subnormal q: {got:?}");
+        let got = $m::to_rotation_vector(big);
+        let want = [2.0 * b * k; 3];
+        assert!(near(&got, &want, eps, 4.0), "rotation vector of huge q: {got:?}");
+        // q^½ = ‖q‖^½ (cos ½θ, sin ½θ axis), θ/2 the half angle.
+        let r = (41.0f64).powf(0.25) * least.sqrt();
+        let (c, sn) = ((0.5 * a).cos(), (0.5 * a).sin());
+        let want = [r * c, r * sn * h, 0.0, r * sn * h];
+        let got = $m::pow(tiny, 0.5);
+        assert!(near(&got, &want, eps, 8.0), "pow of subnormal q: {got:?}, want {want:?}");
+        let r = (2.0f64).powf(0.5 * f64::from(top + 1));
+        let (c, sn) = ((0.5 * b).cos(), (0.5 * b).sin());
+        let want = [r * c, r * sn * k, r * sn * k, r * sn * k];
+        let got = $m::pow(big, 0.5);
+        assert!(near(&got, &want, eps, 8.0), "pow of huge q: {got:?}, want {want:?}");
+        // q⁻¹ = q*/‖q‖² = 2^-(e+2) (1, -1, -1, -1), a subnormal, exactly.
+        let got = $m::inverse(big);
+        let w = pow2(-top - 2);
+        assert_eq!(got.map(f64::from), [w, -w, -w, -w], "inverse of huge q");
+    }};
+}
+
+#[test]
+fn log_pow_rotation_vector_and_inverse_at_the_ends_of_the_range() {
+    extremes!(f64, s, pow2(-1074), 1023);
+    extremes!(f32, s32, pow2(-149), 127);
+}
