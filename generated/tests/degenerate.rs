@@ -458,28 +458,58 @@ macro_rules! extremes {
         // log q = (ln ‖q‖, half angle times the axis).
         let want = [ln_tiny, a * h, 0.0, a * h];
         let got = $m::log(tiny);
-        assert!(near(&got, &want, eps, 4.0), "log of subnormal q: {got:?}, want {want:?}");
+        assert!(
+            near(&got, &want, eps, 4.0),
+            "log of subnormal q: {got:?}, want {want:?}"
+        );
         let want = [ln_big, b * k, b * k, b * k];
         let got = $m::log(big);
-        assert!(near(&got, &want, eps, 4.0), "log of huge q: {got:?}, want {want:?}");
+        assert!(
+            near(&got, &want, eps, 4.0),
+            "log of huge q: {got:?}, want {want:?}"
+        );
         // The rotation vector: twice the half angle along the axis.
         let got = $m::to_rotation_vector(tiny);
         let want = [2.0 * a * h, 0.0, 2.0 * a * h];
-        assert!(near(&got, &want, eps, 4.0), "rotation vector of subnormal q: {got:?}");
+        assert!(
+            near(&got, &want, eps, 4.0),
+            "rotation vector of subnormal q: {got:?}"
+        );
         let got = $m::to_rotation_vector(big);
         let want = [2.0 * b * k; 3];
-        assert!(near(&got, &want, eps, 4.0), "rotation vector of huge q: {got:?}");
+        assert!(
+            near(&got, &want, eps, 4.0),
+            "rotation vector of huge q: {got:?}"
+        );
         // q^½ = ‖q‖^½ (cos ½θ, sin ½θ axis), θ/2 the half angle.
         let r = (41.0f64).powf(0.25) * least.sqrt();
         let (c, sn) = ((0.5 * a).cos(), (0.5 * a).sin());
         let want = [r * c, r * sn * h, 0.0, r * sn * h];
         let got = $m::pow(tiny, 0.5);
-        assert!(near(&got, &want, eps, 8.0), "pow of subnormal q: {got:?}, want {want:?}");
+        assert!(
+            near(&got, &want, eps, 8.0),
+            "pow of subnormal q: {got:?}, want {want:?}"
+        );
         let r = (2.0f64).powf(0.5 * f64::from(top + 1));
         let (c, sn) = ((0.5 * b).cos(), (0.5 * b).sin());
         let want = [r * c, r * sn * k, r * sn * k, r * sn * k];
         let got = $m::pow(big, 0.5);
-        assert!(near(&got, &want, eps, 8.0), "pow of huge q: {got:?}, want {want:?}");
+        assert!(
+            near(&got, &want, eps, 8.0),
+            "pow of huge q: {got:?}, want {want:?}"
+        );
+        // q¹ = q, and q⁻¹, with the largest component's power taken last: the result is finite
+        // where ‖q‖^t is not.
+        let got = $m::pow(big, 1.0);
+        assert!(
+            near(&got, &big.map(f64::from), eps, 8.0),
+            "pow(q, 1) of huge q: {got:?}"
+        );
+        let got = $m::pow(tiny, 1.0);
+        assert!(
+            near(&got, &tiny.map(f64::from), eps, 8.0),
+            "pow(q, 1) of subnormal q: {got:?}"
+        );
         // q⁻¹ = q*/‖q‖² = 2^-(e+2) (1, -1, -1, -1), a subnormal, exactly.
         let got = $m::inverse(big);
         let w = pow2(-top - 2);
