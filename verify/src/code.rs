@@ -1151,10 +1151,16 @@ fn norm_error(eps: f64) -> f64 {
 /// ulp). The half angle A = atan2(n̂, s) with n̂ = |v| to 2.5u: the perturbation of n̂ turns the
 /// angle by ≤ 1.25u, atan2 errs by ≤ 2u·A ≤ 2πu, and t·Â rounds by ≤ u|t|A ≤ π u|t|: the
 /// angle tA is off by ≤ |t|(1.25 + 3π)u. cos to 2u; the vector part sin(tÂ)/n̂ · v to
-/// 2u + 3.5u + 2u = 7.5u. Total P(t) = |t|(6.25 + 3π)u + 9.5u.
+/// 2u + 3.5u + 2u = 7.5u. Total |t|(6.25 + 3π)u + 9.5u.
+///
+/// Outside the safe range of |q|², q is scaled by its largest component m (one rounding per
+/// component): the angle is that of (s/m, |v/m|), perturbed by ≤ ½(u + 3.5u) = 2.25u instead
+/// of 1.25u, and the magnitude is m^t (|q/m|^t (unit part)): powf(m, t) to 2u, |q/m| to 4u so
+/// its power to 4u|t| + 2u, and the two products u each, 4u|t| + 6u instead of 5u|t| + 2u.
+/// Over both paths P(t) = |t|(6.25 + 3π)u + 13.5u.
 fn pow_error(t: f64, eps: f64) -> f64 {
     let u = eps / 2.0;
-    t.abs() * (1.25 + 3.0 * PI) * u + t.abs() * norm_error(eps) + 9.5 * u
+    t.abs() * (1.25 + 3.0 * PI) * u + t.abs() * norm_error(eps) + 13.5 * u
 }
 
 /// pow(q, 0) = identity(), exactly: powf(x, 0) = 1, cos(0) = 1 and sin(0) = 0 in every
@@ -1167,9 +1173,21 @@ fn pow_zero<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
 
 /// pow(q, 1) = q for nonzero q, within P(1)|q| (see [`pow_error`]).
 fn pow_one<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let tol = pow_error(1.0, A::EPS);
+    if overflows_within::<A>(q.iter().fold(0.0, |a, x| nmax(a, x.abs())), tol) {
+        // A component within the tolerance of T's largest number may round past it.
+        return None;
+    }
     let out = A::pow(q, 1.0);
-    let err = dist(&out, &q) / norm(&q);
-    Some(Compared::new(err, pow_error(1.0, A::EPS), &out, &q))
+    let (err, floor) = relative_dist::<A>(&out, &q, &q);
+    Some(Compared::new(err, tol + floor, &out, &q))
+}
+
+/// Whether x, moved up by the relative amount `rel`, is past T's largest finite number: a
+/// result that large may round to infinity within the tolerance.
+fn overflows_within<A: Api>(x: f64, rel: f64) -> bool {
+    let y = x * (1.0 + rel);
+    y.is_nan() || y > t_limits::<A>().0
 }
 
 /// |pow(q, t)| = 1 for unit q.
@@ -1216,18 +1234,64 @@ fn pow_add<A: Api>(&(q, a, b): &(Q, f64, f64)) -> Option<Compared> {
 /// 1 + (scalar error) + 2u; |v'| to 2.5u, i.e. the angle to 2.5πu; cos to 2u, the vector part
 /// sin/n·v to 5u. Total, relative to |q|: (16.25 + 9π + 2|ln|q||) u.
 ///
+/// Where |q|² is outside the safe range too, ln|q| is ln m + ½ ln |q/m|² (m the largest
+/// component): ln m to 2u|ln m| ≤ 2u(|ln|q|| + ln 2), |q/m|² to γ(4) + 2u ≤ 6u (the quotients),
+/// so its half logarithm to 3u + u·ln 4, and the sum one rounding u|ln|q||: (3|ln|q|| + 5.8)u
+/// instead of 5u + 2u|ln|q||; and the angle is that of (s/m, |v/m|), (2.25 + 2π)u instead of
+/// (1.25 + 2π)u ([`pow_error`]). Total over the paths: (18.25 + 9π + 3|ln|q||) u.
+///
 /// That is log's scaled path. Its fast path (|v|² and |q|² inside the safe range) takes
 /// ½ ln fl(s² + |v|²): the sum of four squares to γ(4), halved by the ½, so 2u + 2u|ln|q||
 /// (3u less); the angle from atan ([`slerp_angle_error`], 6.5u instead of atan2's 2πu: 0.22u
 /// more); the vector part Â/n̂·v with n̂ to 2.5u, the division and the product: 4.5u·A as above.
 /// It stays inside the same tolerance.
 fn exp_of_log<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
-    let out = A::exp(A::log(q));
     let nq = norm(&q);
-    let err = dist(&out, &q) / nq;
     let u = A::EPS / 2.0;
-    let tol = (16.25 + 9.0 * PI + 2.0 * nq.ln().abs()) * u;
-    Some(Compared::new(err, tol, &out, &q))
+    let tol = (18.25 + 9.0 * PI + 3.0 * nq.ln().abs()) * u;
+    if overflows_within::<A>(nq, tol) {
+        // exp(log q) = e^(ln |q|) (…): e^s itself may overflow T there, whatever log gives.
+        return None;
+    }
+    let out = A::exp(A::log(q));
+    let (err, floor) = relative_dist::<A>(&out, &q, &q);
+    Some(Compared::new(err, tol + floor, &out, &q))
+}
+
+/// log(q) against (ln|q|, atan2(|v|, s) v/|v|) taken in f64 of q scaled by a power of two
+/// (exactly), so that neither |q| nor |v| is formed where it overflows or is a subnormal; at
+/// v = 0 the documented (ln|q|, 0) for s > 0 and (ln|q|, (π, 0, 0)) for s < 0.
+///
+/// The generated scalar part is within (3|ln|q|| + 6)u of ln|q| on every path (see
+/// [`exp_of_log`]); the vector part, of length A ≤ π, within 2.25u + max(2π, 6.5)u (the angle,
+/// atan2 or atan) + 4.5u·A + u·A (length and direction) ≤ (8.75 + 5.5π)u. The reference:
+/// ln of |w| (to 1.5 ε₆₄) plus the exact log2 of the scale times ln 2, two roundings: ≤
+/// (2|ln|q|| + 3)ε₆₄; atan2 and the direction ≤ (2π + 3)ε₆₄. Error: the sum of the scalar
+/// part's and the vector part's distances.
+fn log_reference<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    if !(finite(&q) && norm(&q) > 0.0) {
+        return None;
+    }
+    let k = pow2_scale(&q);
+    let w = math::<A>(&q.map(|x| x / k));
+    let v = [w[1], w[2], w[3]];
+    let nv = norm(&v);
+    let ln_q = norm(&w).ln() + k.log2() * std::f64::consts::LN_2;
+    let angle = nv.atan2(w[0]);
+    let axis = if nv > 0.0 {
+        v.map(|x| x / nv * angle)
+    } else if w[0] > 0.0 {
+        [0.0; 3]
+    } else {
+        [PI, 0.0, 0.0]
+    };
+    let want = [ln_q, axis[0], axis[1], axis[2]];
+    let got = math::<A>(&A::log(q));
+    let err = (got[0] - want[0]).abs() + dist(&got[1..], &want[1..]);
+    let u = A::EPS / 2.0;
+    let l = ln_q.abs();
+    let tol = (3.0 * l + 6.0) * u + (8.75 + 5.5 * PI) * u + (2.0 * l + 6.0 + 2.0 * PI) * EPS64;
+    Some(Compared::new(err, tol, &got, &want))
 }
 
 /// |slerp(q1, q2, λ)| = 1, q1 and q2 unit.
@@ -2053,9 +2117,9 @@ fn t_limits<A: Api>() -> (f64, f64) {
 }
 
 /// [`wide_one`]'s inputs and, as hard cases, the ends of T: subnormal components (the least
-/// one alone, and beside a normal one), components at the largest finite number (one, and all
-/// four, where |q|² and |q| overflow T), zero, and infinite and NaN components.
-fn extreme_one<A: Api>() -> Inputs<(Q,)> {
+/// one alone, every component subnormal, and beside a normal one), and components at the
+/// largest finite number (one, and all four, where |q|² and |q| overflow T).
+fn ends_one<A: Api>() -> Inputs<(Q,)> {
     let (hard, random) = wide_one::<A>();
     let (max, tiny) = t_limits::<A>();
     let mut hard = hard;
@@ -2063,10 +2127,22 @@ fn extreme_one<A: Api>() -> Inputs<(Q,)> {
         [
             [tiny, 0.0, 0.0, 0.0],
             [0.0, -tiny, 0.0, 3.0 * tiny],
+            [3.0 * tiny, 4.0 * tiny, 0.0, 4.0 * tiny],
             [tiny, 1e-30, 0.0, 0.0],
             [0.0, 0.0, max, 0.0],
             [max, -max, max, -max],
             [0.5 * max, 0.0, 0.0, -0.5 * max],
+        ]
+        .map(|q| (store::<A>(q),)),
+    );
+    (hard, random)
+}
+
+/// [`ends_one`] with zero and infinite and NaN components as hard cases too.
+fn extreme_one<A: Api>() -> Inputs<(Q,)> {
+    let (mut hard, random) = ends_one::<A>();
+    hard.extend(
+        [
             [0.0; 4],
             [f64::INFINITY, 0.0, 0.0, 0.0],
             [1.0, f64::NAN, 0.0, 0.0],
@@ -2074,6 +2150,16 @@ fn extreme_one<A: Api>() -> Inputs<(Q,)> {
         .map(|q| (store::<A>(q),)),
     );
     (hard, random)
+}
+
+/// |a - b| / |q|, with all three scaled by the same power of two first, so that a subnormal
+/// |q| is not formed; and the floor of T's grid there: a result of subnormal components is off
+/// by up to half the least subnormal in each, ≤ that least subnormal in all, relative to |q|.
+fn relative_dist<A: Api>(a: &Q, b: &Q, q: &Q) -> (f64, f64) {
+    let k = pow2_scale(q);
+    let s = |x: &Q| x.map(|c| c / k);
+    let nq = norm(&s(q));
+    (dist(&s(a), &s(b)) / nq, t_limits::<A>().1 / k / nq)
 }
 
 /// Nonzero q of magnitude 10^-wide..10^wide, with the hard cases scaled to both ends.
@@ -2576,7 +2662,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         Def {
             row: 13,
             name: "pow",
-            claim: "pow(q, 1) = q, nonzero q, relative to |q|; tol P(1) = (15.75 + 3π)u".into(),
+            claim: "pow(q, 1) = q, nonzero q, relative to |q|; tol P(1) = (19.75 + 3π)u".into(),
             params: &["q"],
             hard: hard.clone(),
             random: random.clone(),
@@ -2589,7 +2675,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         Def {
             row: 13,
             name: "exp",
-            claim: "exp(log(q)) = q, nonzero q, relative to |q|; tol (16.25 + 9π + 2|ln|q||)u"
+            claim: "exp(log(q)) = q, nonzero q, relative to |q|; tol (18.25 + 9π + 3|ln|q||)u"
                 .into(),
             params: &["q"],
             hard,
@@ -2600,8 +2686,9 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         salt(19),
     ));
     // The same three over the whole range of the scalar type (|q| from 1e-30 to 1e30 in f32,
-    // 1e-300 to 1e300 in f64), where the squares of the components leave it.
-    let (hard, random) = wide_one::<A>();
+    // 1e-300 to 1e300 in f64), where the squares of the components leave it, and at its ends:
+    // every component subnormal, and |q| past the largest finite number.
+    let (hard, random) = ends_one::<A>();
     out.push(run::<A, _>(
         Def {
             row: 13,
@@ -2633,7 +2720,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
             row: 13,
             name: "log",
             claim: "exp(log(q)) = q, |q| over the whole range, relative to |q|; \
-                    tol (16.25 + 9π + 2|ln|q||)u"
+                    tol (18.25 + 9π + 3|ln|q||)u"
                 .into(),
             params: &["q"],
             hard,
@@ -2642,6 +2729,22 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         },
         opts,
         salt(31),
+    ));
+    let (hard, random) = ends_one::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 13,
+            name: "log",
+            claim: "log(q) = (ln|q|, atan2(|v|, s) v/|v|) from q scaled exactly (f64), |q| over \
+                    the whole range and at its ends; tol (3|ln|q|| + 14.75 + 5.5π)u + reference"
+                .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: log_reference::<A>,
+        },
+        opts,
+        salt(45),
     ));
     out.push(run::<A, _>(
         Def {
