@@ -456,16 +456,17 @@ macro_rules! extremes {
         let k = 1.0 / (3.0f64).sqrt();
         let ln_big = f64::from(top + 1) * ln2;
         // log q = (ln ‖q‖, half angle times the axis).
+        // (the scalar and the vector part each to a few of their own ulp).
         let want = [ln_tiny, a * h, 0.0, a * h];
         let got = $m::log(tiny);
         assert!(
-            near(&got, &want, eps, 4.0),
+            near(&got[..1], &want[..1], eps, 4.0) && near(&got[1..], &want[1..], eps, 4.0),
             "log of subnormal q: {got:?}, want {want:?}"
         );
         let want = [ln_big, b * k, b * k, b * k];
         let got = $m::log(big);
         assert!(
-            near(&got, &want, eps, 4.0),
+            near(&got[..1], &want[..1], eps, 4.0) && near(&got[1..], &want[1..], eps, 4.0),
             "log of huge q: {got:?}, want {want:?}"
         );
         // The rotation vector: twice the half angle along the axis.
@@ -509,6 +510,17 @@ macro_rules! extremes {
         assert!(
             near(&got, &tiny.map(f64::from), eps, 8.0),
             "pow(q, 1) of subnormal q: {got:?}"
+        );
+        // Negative powers where the largest component's power alone overflows: q = (1, 1, 1, 1)
+        // times 2^(f/2) with 2^f below the least normal (f even), ‖q‖^-2 = 2^-(f+2), half angle
+        // π/3, so q^-2 = 2^-(f+2) (-½, -½, -½, -½).
+        let f: i32 = if top > 200 { -1024 } else { -128 };
+        let low = [pow2(f / 2); 4].map(|x| x as $t);
+        let w = -pow2(-f - 3);
+        let got = $m::pow(low, -2.0);
+        assert!(
+            near(&got, &[w; 4], eps, 16.0),
+            "pow(q, -2) of small q: {got:?}, want {w:e}"
         );
         // q⁻¹ = q*/‖q‖² = 2^-(e+2) (1, -1, -1, -1), a subnormal, exactly.
         let got = $m::inverse(big);
