@@ -108,26 +108,54 @@ impl<'a> Cases<'a> {
         }
     }
 
-    /// The number of hard cases tried before random ones: 9 from each type's list, then 3
+    /// The number of hard cases tried before random ones: 10 from each type's list (the
+    /// longest, the non-unit quaternions', whole; the shorter ones cycle; so a parameter's
+    /// first listed value, zero or the identity, falls together with fixed values of the
+    /// others), then 4 where one parameter at a time takes its first listed value and the
+    /// others are random (so that where a statement fails at ω = 0, say, a small h is not
+    /// taken for the reason), then 3
     /// where every quaternion after the first is the first (q2 = q1), its negation (q2 = -q1)
     /// or the first moved by 1e-8 (q2 ≈ q1), the hard pairs of slerp and of any other entry
     /// of two quaternions.
-    pub const SPECIAL: usize = 12;
+    pub const SPECIAL: usize = 17;
 
     /// The cases of [`Cases::SPECIAL`] taken from each type's list.
-    const LISTED: usize = 9;
+    const LISTED: usize = 10;
+
+    /// The cases where one parameter alone takes its first listed value.
+    const ALONE: usize = 4;
 
     /// The arguments (mathematical order) of case `k` for the parameters `params`.
     pub fn args(&mut self, params: &[(Type, bool)], k: usize) -> Vec<Vec<f64>> {
+        let alone = Self::LISTED..Self::LISTED + Self::ALONE;
+        if alone.contains(&k) {
+            // Random values, then parameter k - LISTED (if there is one) at its first listed
+            // value: zero, the identity, or the identity's rotation matrix.
+            let mut args = self.listed_or_random(params, Self::SPECIAL);
+            let i = k - Self::LISTED;
+            if let Some(&(ty, is_unit)) = params.get(i) {
+                if ty == Type::Mat3 {
+                    let id = special(Type::Quat, true)[0].clone();
+                    args[i] = quatspec_core::eval::eval(
+                        &self.rotation.graph,
+                        &self.rotation.outputs,
+                        &[id],
+                    );
+                } else if let Some(first) = special(ty, is_unit).first() {
+                    args[i] = first.clone();
+                }
+            }
+            return args;
+        }
         let mut args = self.listed_or_random(params, k);
-        if (Self::LISTED..Self::SPECIAL).contains(&k) {
+        if (Self::LISTED + Self::ALONE..Self::SPECIAL).contains(&k) {
             let mut quats = (0..params.len()).filter(|&i| params[i].0 == Type::Quat);
             if let Some(first) = quats.next() {
                 let q = args[first].clone();
                 for j in quats {
                     // Equal and negated exactly (a unit q stays as it is); moved, then made a
                     // unit one again where the parameter is.
-                    args[j] = match k - Self::LISTED {
+                    args[j] = match k - Self::LISTED - Self::ALONE {
                         0 => q.clone(),
                         1 => q.iter().map(|x| -x).collect(),
                         _ => {

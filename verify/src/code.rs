@@ -562,9 +562,11 @@ fn dd(x: f64) -> Dd {
     Dd { hi: x, lo: 0.0 }
 }
 
-/// A bound on the error of the double-double references below, relative to the sizes they
-/// combine: each of their at most 40 operations errs by ≤ 2ε₆₄² of its operands' size.
-const DD_REFERENCE_ERROR: f64 = 80.0 * EPS64 * EPS64;
+/// A bound on the error of the double-double references below and of the distance taken to
+/// them, relative to the sizes they combine: the double-double steps (at most 50, each ≤ 2ε₆₄²
+/// of its operands' size) are far below the reference's rounding to f64 (ε₆₄/2 per component)
+/// and the f64 distance (a difference and the norm, ε₆₄ more): 2ε₆₄ in all.
+const DD_REFERENCE_ERROR: f64 = 2.0 * EPS64 + 100.0 * EPS64 * EPS64;
 
 /// The Hamilton product (i j = k) in double-double, on components in math order (s, x, y, z),
 /// written out here from its definition, independently of the spec and the generated code.
@@ -654,10 +656,12 @@ fn rotation_matrix_applies_the_rotation<A: Api>(&(q, p): &(Q, V)) -> Option<Comp
 /// type holds with its inverse (undefined where 1/|q| overflows T).
 ///
 /// In the safe range each component is q*ᵢ/|q|² with |q|² to γ(4) and one division: relative
-/// error ≤ γ(5). Outside it r = q/m, r*/(|r|² m): one rounding for r, γ(4) for |r|², one for the
-/// product by m, one for the division: ≤ γ(7). With inverse = q*/|q|² (1 + θᵢ), |θᵢ| ≤ γ(7), the
-/// product is 1 + E ⊗ q with |E| ≤ γ(7)/|q|, so |inverse(q) ⊗ q - 1| ≤ γ(7); the reference adds
-/// [`DD_REFERENCE_ERROR`].
+/// error ≤ γ(5). Outside it r = q/m, (r*/|r|²)/m: one rounding for r, γ(4) for |r|², one for
+/// each division: ≤ γ(7). With inverse = q*/|q|² (1 + θᵢ), |θᵢ| ≤ γ(7), the product is
+/// 1 + E ⊗ q with |E| ≤ γ(7)/|q|, so |inverse(q) ⊗ q - 1| ≤ γ(7). Where q⁻¹ is subnormal (|q|
+/// above half T's largest number) each component is off by up to half the least subnormal
+/// more, |E| by up to the least subnormal, and the product by that times |q|; the reference
+/// adds [`DD_REFERENCE_ERROR`].
 fn inverse_times_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let inv = A::inverse(q);
     if A::round(1.0 / norm(&q)).is_infinite() {
@@ -667,7 +671,38 @@ fn inverse_times_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let got: Q = std::array::from_fn(|c| prod[c].value());
     let one = [1.0, 0.0, 0.0, 0.0];
     let err = dist(&got, &one);
-    let tol = gamma(7.0, A::EPS) + DD_REFERENCE_ERROR;
+    let tol = gamma(7.0, A::EPS) + subnormal_floor::<A>(&q) + DD_REFERENCE_ERROR;
+    Some(Compared::new(err, tol, &got, &one))
+}
+
+/// T's least subnormal times |q|, |q| taken of q scaled by a power of two (it may overflow).
+fn subnormal_floor<A: Api>(q: &Q) -> f64 {
+    let k = pow2_scale(q);
+    t_limits::<A>().1 * k * norm(&q.map(|c| c / k))
+}
+
+/// pow(q, -2) ⊗ q ⊗ q = 1, the products taken with [`hamilton_dd`] of pow(q, -2) k² and q/k
+/// twice (k a power of two near |q|: exact, and no square of |q| overflows f64), for q of
+/// every magnitude whose |q|⁻² is a normal number of T: outside the safe range the negative
+/// power's magnitude is k' (k' (|q/m|^-2 unit)) with k' = m⁻¹, which stays finite where m⁻²
+/// alone overflows. pow(q, -2) is q⁻² to P(2) relative ([`pow_error`]), so the product is 1 to
+/// P(2); the reference adds [`DD_REFERENCE_ERROR`].
+fn pow_minus_two<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let k = pow2_scale(&q);
+    let w = q.map(|c| c / k);
+    let n = norm(&w);
+    // |q|⁻² = (k n)⁻², a normal number of T or not.
+    let inv2 = 1.0 / (k * n) / (k * n);
+    if !(inv2 >= t_limits::<A>().2 && A::round(inv2).is_finite()) {
+        return None;
+    }
+    let p = A::pow(q, -2.0).map(|c| c * k * k);
+    let ww = hamilton_dd(math_dd::<A>(&w), math_dd::<A>(&w));
+    let prod = hamilton_dd(math_dd::<A>(&p), ww);
+    let got: Q = std::array::from_fn(|c| prod[c].value());
+    let one = [1.0, 0.0, 0.0, 0.0];
+    let err = dist(&got, &one);
+    let tol = pow_error(2.0, A::EPS) + DD_REFERENCE_ERROR;
     Some(Compared::new(err, tol, &got, &one))
 }
 
@@ -730,13 +765,16 @@ fn try_inverse_guard<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
 }
 
 /// A checked function's result against its guard "|q| finite and nonzero" and its unchecked
-/// function: error 0 or ∞. Where |q| rounds to T's largest finite number or to infinity within
-/// a unit of T of the boundary, the generated norm may round either way: undefined.
+/// function: error 0 or ∞. Within 3ε of T's largest finite number, where the generated norm
+/// may round either way: undefined.
 fn guarded<A: Api>(got: Option<Q>, unchecked: Q, q: &Q) -> Option<Compared> {
     let n = norm(q);
     let in_t = A::round(n);
-    let near_overflow = in_t.is_finite() && !A::round(n * (1.0 + 2.0 * A::EPS)).is_finite();
-    if near_overflow {
+    // The generated norm is within 5u = 2.5ε of |q| ([`norm_error`]): within 3ε of T's largest
+    // number either side it may round either way.
+    let above = !A::round(n * (1.0 + 3.0 * A::EPS)).is_finite();
+    let below = !A::round(n * (1.0 - 3.0 * A::EPS)).is_finite();
+    if above != below {
         return None;
     }
     let want_some = in_t.is_finite() && n > 0.0;
@@ -771,10 +809,11 @@ fn rotation_vector_of_minus_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
 /// Write q = ±(cos α, sin α û), α = atan2(|v|, |s|) in [0, π/2]. |v| comes with relative
 /// error ≤ 2.5u (√ of a sum of three squares), which moves α by ≤ |s||v| 2.5u ≤ 1.25u; atan2
 /// adds ≤ 1 ulp ≤ 2u α; the direction û ≤ 3.5u, the product θ û one u more. So |φ| ≤ 2α̂(1 + 4.5u)
-/// ≤ π + 2(1.25u + πu) + 4.5πu < π + 20u, the first claim's tolerance. Back, |φ| gains 2.5u
-/// relative (≤ 2.5πu/2 in the half angle), cos and sin ≤ 1 ulp each (2u), the quotient and the
-/// product 2u: the half angle is off by ≤ e = 1.25u + πu + 4.5πu/2 + 2.5πu/2 ≤ 15u, the scalar
-/// part by ≤ e + 2u, the vector part by ≤ e + 2u + 3.5u + 2u, in all ≤ √(17² + 22.5²) u < 29u;
+/// ≤ π + 2(1.25u + πu) + 4.5πu = π + (2.5 + 6.5π)u < π + 23u, the first claim's tolerance.
+/// Back, |φ| gains 2.5u relative (≤ 2.5πu/2 in the half angle), cos and sin ≤ 1 ulp each (2u),
+/// the quotient and the product 2u: the half angle is off by ≤ e = 1.25u + πu + 4.5πu/2 +
+/// 2.5πu/2 = (1.25 + 4.5π)u < 15.4u, the scalar part by ≤ e + 2u, the vector part by
+/// ≤ e + 2u + 3.5u + 2u, in all ≤ √(17.4² + 22.9²) u < 29u;
 /// a q that is unit only to rounding adds |η|/2, and the result's distance to q is measured
 /// exactly up to ε₆₄.
 fn rotation_vector_round_trip<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
@@ -784,9 +823,9 @@ fn rotation_vector_round_trip<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let over = norm(&phi) - std::f64::consts::PI;
     let err = nmin(dist(&back, &q), dist(&back, &neg(q)));
     let tol = 29.0 * u + eta(&q).abs() / 2.0 + 2.0 * EPS64;
-    // Both claims in one error: the round trip's distance, and any excess of |φ| over π + 20u
+    // Both claims in one error: the round trip's distance, and any excess of |φ| over π + 23u
     // (which would make the error infinite).
-    let err = if over > 20.0 * u { f64::INFINITY } else { err };
+    let err = if over > 23.0 * u { f64::INFINITY } else { err };
     Some(Compared::new(err, tol, &back, &q))
 }
 
@@ -1155,12 +1194,12 @@ fn norm_error(eps: f64) -> f64 {
 ///
 /// Outside the safe range of |q|², q is scaled by its largest component m (one rounding per
 /// component): the angle is that of (s/m, |v/m|), perturbed by ≤ ½(u + 3.5u) = 2.25u instead
-/// of 1.25u, and the magnitude is m^t (|q/m|^t (unit part)): powf(m, t) to 2u, |q/m| to 4u so
-/// its power to 4u|t| + 2u, and the two products u each, 4u|t| + 6u instead of 5u|t| + 2u.
-/// Over both paths P(t) = |t|(6.25 + 3π)u + 13.5u.
+/// of 1.25u, and the magnitude is k (k (|q/m|^t (unit part))) with k = m^(t/2): powf(m, t/2)
+/// to 2u, applied twice, |q/m| to 4u so its power to 4u|t| + 2u, and the three products u
+/// each, 4u|t| + 9u instead of 5u|t| + 2u. Over both paths P(t) = |t|(6.25 + 3π)u + 16.5u.
 fn pow_error(t: f64, eps: f64) -> f64 {
     let u = eps / 2.0;
-    t.abs() * (1.25 + 3.0 * PI) * u + t.abs() * norm_error(eps) + 13.5 * u
+    t.abs() * (1.25 + 3.0 * PI) * u + t.abs() * norm_error(eps) + 16.5 * u
 }
 
 /// pow(q, 0) = identity(), exactly: powf(x, 0) = 1, cos(0) = 1 and sin(0) = 0 in every
@@ -1179,8 +1218,8 @@ fn pow_one<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
         return None;
     }
     let out = A::pow(q, 1.0);
-    let (err, floor) = relative_dist::<A>(&out, &q, &q);
-    Some(Compared::new(err, tol + floor, &out, &q))
+    let err = relative_dist::<A>(&out, &q, &q);
+    Some(Compared::new(err, tol, &out, &q))
 }
 
 /// Whether x, moved up by the relative amount `rel`, is past T's largest finite number: a
@@ -1254,8 +1293,8 @@ fn exp_of_log<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
         return None;
     }
     let out = A::exp(A::log(q));
-    let (err, floor) = relative_dist::<A>(&out, &q, &q);
-    Some(Compared::new(err, tol + floor, &out, &q))
+    let err = relative_dist::<A>(&out, &q, &q);
+    Some(Compared::new(err, tol, &out, &q))
 }
 
 /// log(q) against (ln|q|, atan2(|v|, s) v/|v|) taken in f64 of q scaled by a power of two
@@ -2107,21 +2146,25 @@ fn wide_exp10<A: Api>() -> f64 {
     }
 }
 
-/// T's largest finite number and its smallest subnormal one, as f64.
-fn t_limits<A: Api>() -> (f64, f64) {
+/// T's largest finite number, its least subnormal and its least normal number, as f64.
+fn t_limits<A: Api>() -> (f64, f64, f64) {
     if A::EPS > 1e-10 {
-        (f32::MAX as f64, f32::from_bits(1) as f64)
+        (
+            f32::MAX as f64,
+            f32::from_bits(1) as f64,
+            f32::MIN_POSITIVE as f64,
+        )
     } else {
-        (f64::MAX, f64::from_bits(1))
+        (f64::MAX, f64::from_bits(1), f64::MIN_POSITIVE)
     }
 }
 
 /// [`wide_one`]'s inputs and, as hard cases, the ends of T: subnormal components (the least
-/// one alone, every component subnormal, and beside a normal one), and components at the
-/// largest finite number (one, and all four, where |q|² and |q| overflow T).
+/// one alone, every component subnormal, and beside a normal one), components at the largest
+/// finite number (one, and all four, where |q|² and |q| overflow T).
 fn ends_one<A: Api>() -> Inputs<(Q,)> {
     let (hard, random) = wide_one::<A>();
-    let (max, tiny) = t_limits::<A>();
+    let (max, tiny, _) = t_limits::<A>();
     let mut hard = hard;
     hard.extend(
         [
@@ -2152,14 +2195,14 @@ fn extreme_one<A: Api>() -> Inputs<(Q,)> {
     (hard, random)
 }
 
-/// |a - b| / |q|, with all three scaled by the same power of two first, so that a subnormal
-/// |q| is not formed; and the floor of T's grid there: a result of subnormal components is off
-/// by up to half the least subnormal in each, ≤ that least subnormal in all, relative to |q|.
-fn relative_dist<A: Api>(a: &Q, b: &Q, q: &Q) -> (f64, f64) {
+/// |a - b| / |q|, all three scaled by the same power of two first, so that a subnormal |q| is
+/// not formed, and each component's difference less half T's least subnormal (by which a
+/// component on the subnormal grid may be off from the exact value, whatever its accuracy).
+fn relative_dist<A: Api>(a: &Q, b: &Q, q: &Q) -> f64 {
     let k = pow2_scale(q);
-    let s = |x: &Q| x.map(|c| c / k);
-    let nq = norm(&s(q));
-    (dist(&s(a), &s(b)) / nq, t_limits::<A>().1 / k / nq)
+    let grid = 0.5 * t_limits::<A>().1 / k;
+    let d: Q = std::array::from_fn(|i| ((a[i] - b[i]).abs() / k - grid).max(0.0));
+    norm(&d) / norm(&q.map(|c| c / k))
 }
 
 /// Nonzero q of magnitude 10^-wide..10^wide, with the hard cases scaled to both ends.
@@ -2170,6 +2213,24 @@ fn wide_one<A: Api>() -> Inputs<(Q,)> {
         .flat_map(|q| [q.map(|x| x * 10f64.powf(e)), q.map(|x| x * 10f64.powf(-e))])
         .map(|q| (store::<A>(q),))
         .collect();
+    let random = (unit_quat(), -e..e)
+        .prop_map(|(q, k)| (store::<A>(q.map(|x| x * 10f64.powf(k))),))
+        .boxed();
+    (hard, random)
+}
+
+/// Nonzero q whose |q|⁻² T holds: magnitudes 10^-e..10^e with e half of [`wide_exp10`] (less a
+/// margin), the hard cases scaled to both ends, and (1, 1, 1, 1) times half the square root of
+/// T's least normal number (|q|² is that number: m⁻² overflows, |q|⁻² does not).
+fn square_range_one<A: Api>() -> Inputs<(Q,)> {
+    let e = wide_exp10::<A>() / 2.0 - 3.0;
+    let low = 0.5 * t_limits::<A>().2.sqrt();
+    let mut hard: Vec<(Q,)> = hard_nonzero()
+        .into_iter()
+        .flat_map(|q| [q.map(|x| x * 10f64.powf(e)), q.map(|x| x * 10f64.powf(-e))])
+        .map(|q| (store::<A>(q),))
+        .collect();
+    hard.push((store::<A>([low; 4]),));
     let random = (unit_quat(), -e..e)
         .prop_map(|(q, k)| (store::<A>(q.map(|x| x * 10f64.powf(k))),))
         .boxed();
@@ -2341,12 +2402,29 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         opts,
         salt(37),
     ));
-    let (hard, random) = wide_one::<A>();
+    let (hard, random) = square_range_one::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 13,
+            name: "pow",
+            claim: "pow(q, -2) ⊗ q ⊗ q = 1 (double-double products), q of every magnitude whose \
+                    |q|⁻² T holds, |q|² at the least normal number included; tol P(2)"
+                .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: pow_minus_two::<A>,
+        },
+        opts,
+        salt(46),
+    ));
+    let (hard, random) = ends_one::<A>();
     out.push(run::<A, _>(
         Def {
             row: 3,
             name: "inverse",
-            claim: "inverse(q) ⊗ q = 1 (double-double product), q of every magnitude; tol γ(7)"
+            claim: "inverse(q) ⊗ q = 1 (double-double product), q of every magnitude and at the \
+                    ends of the range; tol γ(7) + (least subnormal)|q|"
                 .into(),
             params: &["q"],
             hard,
@@ -2437,7 +2515,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
             row: 13,
             name: "to_rotation_vector",
             claim:
-                "|to_rotation_vector(q)| ≤ π + 20u and from_rotation_vector(to_rotation_vector(q)) \
+                "|to_rotation_vector(q)| ≤ π + 23u and from_rotation_vector(to_rotation_vector(q)) \
                     = ±q, unit q; tol 29u + |η|/2"
                     .into(),
             params: &["q"],
@@ -2662,7 +2740,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         Def {
             row: 13,
             name: "pow",
-            claim: "pow(q, 1) = q, nonzero q, relative to |q|; tol P(1) = (19.75 + 3π)u".into(),
+            claim: "pow(q, 1) = q, nonzero q, relative to |q|; tol P(1) = (22.75 + 3π)u".into(),
             params: &["q"],
             hard: hard.clone(),
             random: random.clone(),

@@ -268,8 +268,8 @@ fn compare(
 
 /// The least restrictive condition of the catalogue under which the comparison has no failure
 /// (on at least a tenth of the cases, and 50 at the least, so that it is not vacuous): of the
-/// filters the one that accepts the most cases, else the first projection; within the check's
-/// rounding bound where a condition gets there, else within sqrt(ε).
+/// filters the one that accepts the most cases, within the check's rounding bound where one gets
+/// there, else within sqrt(ε); a projection only where no filter does.
 fn holds_when(
     spec: &Spec,
     idx: usize,
@@ -288,31 +288,43 @@ fn holds_when(
         .collect();
     let need = (opts.cases / 10).max(50);
     let catalogue = conditions::catalogue(&params);
-    // Within the check's own rounding bound first; where no condition gets there (the
-    // formulas are ill-conditioned next to the excluded set), within sqrt(ε).
-    [Cutoff::Rounding, Cutoff::SqrtEps]
-        .into_iter()
-        .find_map(|cutoff| {
-            // (accepted cases, condition) for every condition under which the statement holds.
-            let holding: Vec<(usize, &conditions::Condition)> = catalogue
-                .iter()
-                .filter_map(|c| {
-                    let st = compare(spec, idx, layout, lhs, rhs, mode, opts, Some((c, cutoff)));
-                    (st.failures == 0 && st.accepted - st.undefined >= need)
-                        .then_some((st.accepted, c))
-                })
-                .collect();
-            let widest_filter = holding.iter().filter(|(_, c)| !c.projects).fold(
+    // (defined cases, condition) for every condition under which the statement holds, within
+    // the check's own rounding bound and within sqrt(ε) (where the formulas are ill-conditioned
+    // next to the excluded set the first can fail a true statement).
+    let holding = |cutoff: Cutoff| -> Vec<(usize, &conditions::Condition)> {
+        catalogue
+            .iter()
+            .filter_map(|c| {
+                let st = compare(spec, idx, layout, lhs, rhs, mode, opts, Some((c, cutoff)));
+                let defined = st.accepted - st.undefined;
+                (st.failures == 0 && defined >= need).then_some((defined, c))
+            })
+            .collect()
+    };
+    let strict = holding(Cutoff::Rounding);
+    let loose = holding(Cutoff::SqrtEps);
+    // The widest filter (strict, then loose), else the first projection (likewise).
+    let widest_filter = |h: &[(usize, &conditions::Condition)]| {
+        h.iter()
+            .filter(|(_, c)| !c.projects)
+            .fold(
                 None,
                 |best: Option<&(usize, &conditions::Condition)>, x| match best {
                     Some(b) if b.0 >= x.0 => Some(b),
                     _ => Some(x),
                 },
-            );
-            widest_filter
-                .or_else(|| holding.iter().find(|(_, c)| c.projects))
-                .map(|(_, c)| c.text.clone())
-        })
+            )
+            .map(|(_, c)| c.text.clone())
+    };
+    let projection = |h: &[(usize, &conditions::Condition)]| {
+        h.iter()
+            .find(|(_, c)| c.projects)
+            .map(|(_, c)| c.text.clone())
+    };
+    widest_filter(&strict)
+        .or_else(|| widest_filter(&loose))
+        .or_else(|| projection(&strict))
+        .or_else(|| projection(&loose))
 }
 
 /// The tolerance of a re-run of a check under a condition.
