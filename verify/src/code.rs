@@ -127,6 +127,13 @@ pub trait Api: 'static {
     fn try_inverse(q: Q) -> Option<Q>;
     fn from_rotation_vector(phi: V) -> Q;
     fn to_rotation_vector(q: Q) -> V;
+    fn norm(q: Q) -> f64;
+    fn norm_squared(q: Q) -> f64;
+    fn conjugate(q: Q) -> Q;
+    fn unit_inverse(q: Q) -> Q;
+    fn cross(a: Q, b: Q) -> Q;
+    fn from_axis_angle(axis: V, angle: f64) -> Q;
+    fn try_from_rotation_matrix(m: M3) -> Option<Q>;
     fn to_rotation_matrix(q: Q) -> M3;
     fn from_rotation_matrix(m: M3) -> Q;
     fn derivative(q: Q, omega: V) -> Q;
@@ -190,6 +197,30 @@ macro_rules! api {
             }
             fn to_rotation_vector(q: Q) -> V {
                 up(quatspec::$l::$t::to_rotation_vector(dn(q)))
+            }
+            fn norm(q: Q) -> f64 {
+                quatspec::$l::$t::norm(dn(q)).to64()
+            }
+            fn norm_squared(q: Q) -> f64 {
+                quatspec::$l::$t::norm_squared(dn(q)).to64()
+            }
+            fn conjugate(q: Q) -> Q {
+                up(quatspec::$l::$t::conjugate(dn(q)))
+            }
+            fn unit_inverse(q: Q) -> Q {
+                up(quatspec::$l::$t::unit_inverse(dn(q)))
+            }
+            fn cross(a: Q, b: Q) -> Q {
+                up(quatspec::$l::$t::cross(dn(a), dn(b)))
+            }
+            fn from_axis_angle(axis: V, angle: f64) -> Q {
+                up(quatspec::$l::$t::from_axis_angle(
+                    dn(axis),
+                    <$t>::from64(angle),
+                ))
+            }
+            fn try_from_rotation_matrix(m: M3) -> Option<Q> {
+                quatspec::$l::$t::try_from_rotation_matrix(dn3x3(m)).map(up)
             }
             fn to_rotation_matrix(q: Q) -> M3 {
                 up3x3(quatspec::$l::$t::to_rotation_matrix(dn(q)))
@@ -827,6 +858,183 @@ fn rotation_vector_round_trip<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     // (which would make the error infinite).
     let err = if over > 23.0 * u { f64::INFINITY } else { err };
     Some(Compared::new(err, tol, &back, &q))
+}
+
+/// norm(q) = |q| for q of every magnitude, the ends of T included (|q| measured of q scaled
+/// exactly): 5u relative ([`norm_error`]) plus half T's least subnormal where |q| is one; the
+/// reference 2ε₆₄. Undefined where |q| is within that of T's largest number or past it.
+fn norm_of_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    if !(finite(&q) && norm(&q) > 0.0) {
+        return None;
+    }
+    let k = pow2_scale(&q);
+    let nw = norm(&q.map(|c| c / k));
+    let tol = norm_error(A::EPS) + 2.0 * EPS64;
+    if overflows_within::<A>(k * nw, tol) {
+        return None;
+    }
+    let got = A::norm(q);
+    let grid = 0.5 * t_limits::<A>().1;
+    let err = ((got - k * nw).abs() - grid).max(0.0) / k / nw;
+    Some(Compared::new(err, tol, &[got], &[k * nw]))
+}
+
+/// norm_squared(q) = s² + |v|², the polynomial as written, where it and every nonzero square
+/// are normal numbers of T: four squares and three sums of positive terms, γ(4) relative;
+/// the reference is the double-double sum of the squares (f64 holds them for these q).
+fn norm_squared_of_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let (max, _, min_normal) = t_limits::<A>();
+    let want = sumsq(&q).value();
+    let squares_normal = q.iter().all(|c| *c == 0.0 || c * c >= min_normal);
+    if !(squares_normal && want >= min_normal && want * (1.0 + A::EPS) <= max) {
+        return None;
+    }
+    let got = A::norm_squared(q);
+    let err = (got - want).abs() / want;
+    Some(Compared::new(
+        err,
+        gamma(4.0, A::EPS) + EPS64,
+        &[got],
+        &[want],
+    ))
+}
+
+/// conjugate(q) and unit_inverse(q) negate the vector part and keep s, bit for bit (both
+/// results in one: conjugate's components, then unit_inverse's).
+fn conjugate_exactly<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
+    let want = conjugate_stored::<A>(&q);
+    let (c, u) = (A::conjugate(q), A::unit_inverse(q));
+    let got: Vec<f64> = c.iter().chain(&u).copied().collect();
+    let want: Vec<f64> = want.iter().chain(&want).copied().collect();
+    let same = got
+        .iter()
+        .zip(&want)
+        .all(|(a, b)| a.to_bits() == b.to_bits());
+    Some(Compared::new(
+        if same { 0.0 } else { f64::INFINITY },
+        0.0,
+        &got,
+        &want,
+    ))
+}
+
+/// cross(a, b) = ½(a ⊗ b - b* ⊗ a*), the table's row 5 as written, against the same expression
+/// with [`hamilton_dd`]. Each generated product errs per component by ≤ γ(4)|a||b| (as in
+/// [`mul_norm`]), their difference rounds once more (≤ u 2|a||b|), the ½ is exact: per component
+/// (γ(4) + u)|a||b|, over 4 components 2(γ(4) + u)|a||b|; the reference adds
+/// [`DD_REFERENCE_ERROR`] of |a||b|.
+fn cross_as_the_table<A: Api>(&(a, b): &(Q, Q)) -> Option<Compared> {
+    let (am, bm) = (math_dd::<A>(&a), math_dd::<A>(&b));
+    let conj = |q: [Dd; 4]| {
+        [
+            q[0],
+            dd(0.0).sub(q[1]),
+            dd(0.0).sub(q[2]),
+            dd(0.0).sub(q[3]),
+        ]
+    };
+    let ab = hamilton_dd(am, bm);
+    let ba = hamilton_dd(conj(bm), conj(am));
+    let want: Q = std::array::from_fn(|c| {
+        let i = A::LAYOUT.component_at(c);
+        ab[i].sub(ba[i]).mul(dd(0.5)).value()
+    });
+    let got = A::cross(a, b);
+    let scale = norm(&a) * norm(&b);
+    if scale == 0.0 {
+        return Some(exactly(&got, &want));
+    }
+    let err = dist(&got, &want) / scale;
+    let tol = 2.0 * (gamma(4.0, A::EPS) + A::EPS / 2.0) + DD_REFERENCE_ERROR;
+    Some(Compared::new(err, tol, &got, &want))
+}
+
+/// from_axis_angle(axis, θ) = (cos(θ/2), axis sin(θ/2)) against the same in f64: θ/2 is exact;
+/// cos and sin ≤ 1 ulp (2u) each, the products by the axis u more, so ≤ √((2u)² + (3u)²) <
+/// 3.7u (|axis| = 1 + O(u)); the f64 reference the same with ε₆₄ (its cos and sin for f64 T
+/// are the very calls of the code, so there it agrees exactly).
+fn axis_angle_reference<A: Api>(&(axis, angle): &(V, f64)) -> Option<Compared> {
+    let h = angle / 2.0;
+    let (sn, c) = h.sin_cos();
+    let want = store_exact::<A>([c, axis[0] * sn, axis[1] * sn, axis[2] * sn]);
+    let got = A::from_axis_angle(axis, angle);
+    let err = dist(&got, &want);
+    let tol = 3.7 * A::EPS / 2.0 + 2.0 * EPS64;
+    Some(Compared::new(err, tol, &got, &want))
+}
+
+/// A quaternion given in math order, laid out in A's storage order without rounding.
+fn store_exact<A: Api>(m: Q) -> Q {
+    let mut q = [0.0; 4];
+    for (c, x) in m.iter().enumerate() {
+        q[A::LAYOUT.storage_of(c)] = *x;
+    }
+    q
+}
+
+/// try_from_rotation_matrix(m) against its guard, decided in double-double: every entry of
+/// m mᵀ - 1 within sqrt(ε) and det m > 0 gives `Some(from_rotation_matrix(m))` bit for bit,
+/// anything else `None`. The generated test forms m mᵀ to a few u, so within 1% of sqrt(ε)
+/// (and for |det| < 0.01) either answer is allowed: undefined.
+fn try_from_rotation_matrix_guard<A: Api>(&(m,): &(M3,)) -> Option<Compared> {
+    let tol = A::EPS.sqrt();
+    let mut worst = 0.0f64;
+    for i in 0..3 {
+        for j in 0..3 {
+            let e = (0..3)
+                .fold(dd(0.0), |a, k| a.add(dd(m[i][k]).mul(dd(m[j][k]))))
+                .sub(dd(if i == j { 1.0 } else { 0.0 }))
+                .value();
+            worst = nmax(worst, e.abs());
+        }
+    }
+    let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    let want_some = worst < 0.99 * tol && det > 0.01;
+    let want_none = worst.is_nan() || worst > 1.01 * tol || det < -0.01;
+    if !(want_some || want_none) {
+        return None;
+    }
+    let got = A::try_from_rotation_matrix(m);
+    let ok = match got {
+        Some(q) => {
+            want_some
+                && q.iter()
+                    .zip(&A::from_rotation_matrix(m))
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+        }
+        None => want_none,
+    };
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    Some(Compared::new(
+        if ok { 0.0 } else { f64::INFINITY },
+        0.0,
+        &[flag(got.is_some()), worst],
+        &[flag(want_some), tol],
+    ))
+}
+
+/// The rotation matrix of a unit q (math order), R = I + 2s[v]ₓ + 2[v]ₓ², in f64.
+fn rotation_matrix_of(q: &Q) -> M3 {
+    let [s, x, y, z] = *q;
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - s * z),
+            2.0 * (x * z + s * y),
+        ],
+        [
+            2.0 * (x * y + s * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - s * x),
+        ],
+        [
+            2.0 * (x * z - s * y),
+            2.0 * (y * z + s * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
 }
 
 /// The entry error of to_rotation_matrix(q) for unit q: a diagonal entry 1 - ((2z)z + (2y)y)
@@ -1845,7 +2053,7 @@ pub mod strategies {
 
 use strategies::{
     any_step, hard_nonzero, hard_unit, hard_vec, lambda, nonzero_quat, scalar, unit_pair,
-    unit_quat, vec3,
+    unit_quat, unit_vec, vec3,
 };
 
 /// An argument of a check, for the counterexample.
@@ -1862,6 +2070,12 @@ impl Arg for [f64; 4] {
 impl Arg for [f64; 3] {
     fn typed(&self) -> (Type, Vec<f64>) {
         (Type::Vec3, self.to_vec())
+    }
+}
+
+impl Arg for [[f64; 3]; 3] {
+    fn typed(&self) -> (Type, Vec<f64>) {
+        (Type::Mat3, self.iter().flatten().copied().collect())
     }
 }
 
@@ -2401,6 +2615,134 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         },
         opts,
         salt(37),
+    ));
+    let (hard, random) = ends_one::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 2,
+            name: "norm",
+            claim: "norm(q) = |q| for q of every magnitude and at the ends of the range; tol 5u"
+                .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: norm_of_q::<A>,
+        },
+        opts,
+        salt(47),
+    ));
+    let (hard, random) = nonzero_one::<A>(3.0);
+    out.push(run::<A, _>(
+        Def {
+            row: 2,
+            name: "norm_squared",
+            claim: "norm_squared(q) = s² + |v|² (double-double), where it and its squares are \
+                    normal; tol γ(4)"
+                .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: norm_squared_of_q::<A>,
+        },
+        opts,
+        salt(48),
+    ));
+    let (hard, random) = extreme_one::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 3,
+            name: "conjugate",
+            claim: "conjugate(q) and unit_inverse(q) are (s, -v) bit for bit, NaN and infinite \
+                    components included"
+                .into(),
+            params: &["q"],
+            hard,
+            random,
+            eval: conjugate_exactly::<A>,
+        },
+        opts,
+        salt(49),
+    ));
+    let (hard, random) = general_pair::<A>();
+    out.push(run::<A, _>(
+        Def {
+            row: 5,
+            name: "cross",
+            claim: "cross(a, b) = ½(a ⊗ b - b* ⊗ a*) (double-double), relative to |a||b|; \
+                    tol 2(γ(4) + u)"
+                .into(),
+            params: &["a", "b"],
+            hard,
+            random,
+            eval: cross_as_the_table::<A>,
+        },
+        opts,
+        salt(50),
+    ));
+    let axes: Vec<V> = [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.6, -0.8]]
+        .into_iter()
+        .map(round3::<A>)
+        .collect();
+    let angles = scalars_s::<A>(&[0.0, PI, 2.0 * PI, -PI, 1e-9, 1e6]);
+    out.push(run::<A, _>(
+        Def {
+            row: 1,
+            name: "from_axis_angle",
+            claim: "from_axis_angle(axis, θ) = (cos(θ/2), axis sin(θ/2)) (f64), unit axis; \
+                    tol 3.7u + 2ε₆₄"
+                .into(),
+            params: &["axis", "angle"],
+            hard: pairs(&axes, &angles),
+            random: (unit_vec(), scalar(-20.0, 20.0, vec![0.0, PI, 1e-9]))
+                .prop_map(|(a, t)| (round3::<A>(a), A::round(t)))
+                .boxed(),
+            eval: axis_angle_reference::<A>,
+        },
+        opts,
+        salt(51),
+    ));
+    let mut hard: Vec<(M3,)> = unit_s::<A>()
+        .iter()
+        .map(|q| (rotation_matrix_of(&math::<A>(q)).map(|r| r.map(A::round)),))
+        .collect();
+    let id = rotation_matrix_of(&[1.0, 0.0, 0.0, 0.0]);
+    let grow = 1.0 + 2.0 * A::EPS.sqrt();
+    hard.extend([
+        (id.map(|r| r.map(|x| -x)),),
+        (id.map(|r| r.map(|x| A::round(x * grow))),),
+        ([[0.0; 3]; 3],),
+        ([[1.0, 0.0, 0.0], [0.0, f64::NAN, 0.0], [0.0, 0.0, 1.0]],),
+    ]);
+    out.push(run::<A, _>(
+        Def {
+            row: 9,
+            name: "try_from_rotation_matrix",
+            claim: "try_from_rotation_matrix(m) is Some(from_rotation_matrix(m)) bit for bit \
+                    exactly where every entry of m mᵀ - 1 is within sqrt(ε) and det m > 0 \
+                    (double-double), None elsewhere"
+                .into(),
+            params: &["m"],
+            hard,
+            random: (
+                unit_quat(),
+                proptest::array::uniform9(-1.0f64..1.0),
+                -12.0f64..0.0,
+                any::<bool>(),
+            )
+                .prop_map(|(q, e, k, flip)| {
+                    let r = rotation_matrix_of(&q);
+                    let scale = 10f64.powf(k);
+                    let sign = if flip { -1.0 } else { 1.0 };
+                    let m: M3 = std::array::from_fn(|i| {
+                        std::array::from_fn(|j| A::round(sign * (r[i][j] + scale * e[i * 3 + j])))
+                    });
+                    (m,)
+                })
+                .boxed(),
+            eval: try_from_rotation_matrix_guard::<A>,
+        },
+        opts,
+        salt(52),
     ));
     let (hard, random) = square_range_one::<A>();
     out.push(run::<A, _>(

@@ -134,6 +134,27 @@ impl Api for Literal {
     fn to_rotation_vector(q: Q) -> V {
         SvF64::to_rotation_vector(q)
     }
+    fn norm(q: Q) -> f64 {
+        SvF64::norm(q)
+    }
+    fn norm_squared(q: Q) -> f64 {
+        SvF64::norm_squared(q)
+    }
+    fn conjugate(q: Q) -> Q {
+        SvF64::conjugate(q)
+    }
+    fn unit_inverse(q: Q) -> Q {
+        SvF64::unit_inverse(q)
+    }
+    fn cross(a: Q, b: Q) -> Q {
+        SvF64::cross(a, b)
+    }
+    fn from_axis_angle(axis: V, angle: f64) -> Q {
+        SvF64::from_axis_angle(axis, angle)
+    }
+    fn try_from_rotation_matrix(m: [[f64; 3]; 3]) -> Option<Q> {
+        SvF64::try_from_rotation_matrix(m)
+    }
     fn to_rotation_matrix(q: Q) -> [[f64; 3]; 3] {
         SvF64::to_rotation_matrix(q)
     }
