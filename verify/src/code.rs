@@ -874,8 +874,10 @@ fn norm_of_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
         return None;
     }
     let got = A::norm(q);
-    let grid = 0.5 * t_limits::<A>().1;
-    let err = ((got - k * nw).abs() - grid).max(0.0) / k / nw;
+    // In the scaled units, where nothing rounds (k is a power of two): the reference k |w| is
+    // not formed, since for f64 T it would itself round to the subnormal grid.
+    let grid = t_limits::<A>().1 / k * 0.5;
+    let err = ((got / k - nw).abs() - grid).max(0.0) / nw;
     Some(Compared::new(err, tol, &[got], &[k * nw]))
 }
 
@@ -2414,7 +2416,7 @@ fn extreme_one<A: Api>() -> Inputs<(Q,)> {
 /// component on the subnormal grid may be off from the exact value, whatever its accuracy).
 fn relative_dist<A: Api>(a: &Q, b: &Q, q: &Q) -> f64 {
     let k = pow2_scale(q);
-    let grid = 0.5 * t_limits::<A>().1 / k;
+    let grid = t_limits::<A>().1 / k * 0.5;
     let d: Q = std::array::from_fn(|i| ((a[i] - b[i]).abs() / k - grid).max(0.0));
     norm(&d) / norm(&q.map(|c| c / k))
 }
