@@ -699,11 +699,15 @@ fn inverse_times_q<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
         return None;
     }
     let prod = hamilton_dd(math_dd::<A>(&inv), math_dd::<A>(&q));
+    let tol = gamma(7.0, A::EPS) + subnormal_floor::<A>(&q) + DD_REFERENCE_ERROR;
+    Some(against_one(prod, tol))
+}
+
+/// A product in math order, rounded to f64, against the identity (1, 0, 0, 0).
+fn against_one(prod: [Dd; 4], tol: f64) -> Compared {
     let got: Q = std::array::from_fn(|c| prod[c].value());
     let one = [1.0, 0.0, 0.0, 0.0];
-    let err = dist(&got, &one);
-    let tol = gamma(7.0, A::EPS) + subnormal_floor::<A>(&q) + DD_REFERENCE_ERROR;
-    Some(Compared::new(err, tol, &got, &one))
+    Compared::new(dist(&got, &one), tol, &got, &one)
 }
 
 /// T's least subnormal times |q|, |q| taken of q scaled by a power of two (it may overflow).
@@ -730,11 +734,10 @@ fn pow_minus_two<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let p = A::pow(q, -2.0).map(|c| c * k * k);
     let ww = hamilton_dd(math_dd::<A>(&w), math_dd::<A>(&w));
     let prod = hamilton_dd(math_dd::<A>(&p), ww);
-    let got: Q = std::array::from_fn(|c| prod[c].value());
-    let one = [1.0, 0.0, 0.0, 0.0];
-    let err = dist(&got, &one);
-    let tol = pow_error(2.0, A::EPS) + DD_REFERENCE_ERROR;
-    Some(Compared::new(err, tol, &got, &one))
+    Some(against_one(
+        prod,
+        pow_error(2.0, A::EPS) + DD_REFERENCE_ERROR,
+    ))
 }
 
 /// The quaternion conjugate of one stored in A's layout: its vector components negated.
@@ -809,22 +812,48 @@ fn guarded<A: Api>(got: Option<Q>, unchecked: Q, q: &Q) -> Option<Compared> {
         return None;
     }
     let want_some = in_t.is_finite() && n > 0.0;
+    Some(checked_answer(
+        got,
+        &unchecked,
+        want_some,
+        !want_some,
+        &[],
+        &[],
+    ))
+}
+
+/// A checked function's answer against the expected one: `Some` of the unchecked function's
+/// result bit for bit where `want_some`, `None` where `want_none`; error 0 or ∞. The sides
+/// shown are 1 for `Some` and 0 for `None`, then `extra`.
+fn checked_answer(
+    got: Option<Q>,
+    unchecked: &Q,
+    want_some: bool,
+    want_none: bool,
+    extra_got: &[f64],
+    extra_want: &[f64],
+) -> Compared {
     let ok = match got {
         Some(r) => {
             want_some
                 && r.iter()
-                    .zip(&unchecked)
+                    .zip(unchecked)
                     .all(|(a, b)| a.to_bits() == b.to_bits())
         }
-        None => !want_some,
+        None => want_none,
     };
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    Some(Compared::new(
-        if ok { 0.0 } else { f64::INFINITY },
-        0.0,
-        &[flag(got.is_some())],
-        &[flag(want_some)],
-    ))
+    let lhs: Vec<f64> = [flag(got.is_some())]
+        .iter()
+        .chain(extra_got)
+        .copied()
+        .collect();
+    let rhs: Vec<f64> = [flag(want_some)]
+        .iter()
+        .chain(extra_want)
+        .copied()
+        .collect();
+    Compared::new(if ok { 0.0 } else { f64::INFINITY }, 0.0, &lhs, &rhs)
 }
 
 /// to_rotation_vector(q) = to_rotation_vector(-q), bit for bit up to the sign of zero: the
@@ -999,21 +1028,14 @@ fn try_from_rotation_matrix_guard<A: Api>(&(m,): &(M3,)) -> Option<Compared> {
         return None;
     }
     let got = A::try_from_rotation_matrix(m);
-    let ok = match got {
-        Some(q) => {
-            want_some
-                && q.iter()
-                    .zip(&A::from_rotation_matrix(m))
-                    .all(|(a, b)| a.to_bits() == b.to_bits())
-        }
-        None => want_none,
-    };
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    Some(Compared::new(
-        if ok { 0.0 } else { f64::INFINITY },
-        0.0,
-        &[flag(got.is_some()), worst],
-        &[flag(want_some), tol],
+    let unchecked = A::from_rotation_matrix(m);
+    Some(checked_answer(
+        got,
+        &unchecked,
+        want_some,
+        want_none,
+        &[worst],
+        &[tol],
     ))
 }
 
