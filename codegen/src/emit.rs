@@ -13,7 +13,7 @@ use quote::{format_ident, quote};
 
 use quatspec_core::graph::{Graph, Id, Node};
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{CmpOp, Func, Param, Type};
+use quatspec_core::model::{CmpOp, Func, Param, Type, TypeConst};
 use quatspec_core::rational::Rational;
 use quatspec_core::sema::component_names;
 
@@ -841,6 +841,114 @@ impl Emitter<'_> {
         }
     }
 
+    /// The value of a constant node in the scalar type, where it is formed only of rationals,
+    /// the type's constants, the four operations and square roots (each correctly rounded, so
+    /// that rounding the `f64` result of each step to `f32` gives the `f32` result).
+    fn constant_value(&self, id: Id) -> Option<f64> {
+        let round = |v: f64| match self.scalar {
+            Scalar::F32 => v as f32 as f64,
+            Scalar::F64 => v,
+        };
+        let v = |i: Id| self.constant_value(i);
+        let out = match self.g.node(id) {
+            Node::Const(r) => r.to_f64(),
+            Node::TypeConst(c) => match (self.scalar, c) {
+                (Scalar::F32, TypeConst::Eps) => f32::EPSILON as f64,
+                (Scalar::F32, TypeConst::MinPositive) => f32::MIN_POSITIVE as f64,
+                (Scalar::F64, c) => c.f64_value(),
+            },
+            Node::Neg(a) => -v(*a)?,
+            Node::Add(a, b) => v(*a)? + v(*b)?,
+            Node::Sub(a, b) => v(*a)? - v(*b)?,
+            Node::Mul(a, b) => v(*a)? * v(*b)?,
+            Node::Div(a, b) => v(*a)? / v(*b)?,
+            Node::Call(Func::Sqrt, args) => v(*args.first()?)?.sqrt(),
+            _ => return None,
+        };
+        Some(round(out))
+    }
+
+    /// `x > lo && x < hi` (either comparison written either way round, in either order) for a
+    /// non-constant x and constants 0 <= lo < hi < ∞ of the scalar type: `(x, lo, hi)`.
+    ///
+    /// For such bounds the test is one unsigned comparison of the bits (`bits_in_range`), where
+    /// two float comparisons take two comparisons and two jumps. Non-negative floats order as
+    /// their bits do, and every other x (negative, -0, NaN of either sign) has bits outside the
+    /// range: at least 0x8000_0000 (sign set) or above those of ∞. In the loop of a million
+    /// `normalize` calls that is 3-4% (interleaved, BENCHMARKS.md, 34). The margins (lo a
+    /// normal float or 0, hi at most half the largest, two floats apart at least) keep the
+    /// rewrite exact even if a bound were computed one rounding differently from here.
+    fn open_range(&self, id: Id) -> Option<(Id, Id, Id)> {
+        let Node::And(a, b) = self.g.node(id) else {
+            return None;
+        };
+        // A comparison of x with a constant as (x, bound, is a lower bound).
+        let bound = |c: Id| -> Option<(Id, Id, bool)> {
+            let (op, l, r) = match self.g.node(c) {
+                Node::Cmp(op, l, r) => (*op, *l, *r),
+                _ => return None,
+            };
+            match (op, self.is_constant(l), self.is_constant(r)) {
+                (CmpOp::Gt, false, true) => Some((l, r, true)),
+                (CmpOp::Lt, true, false) => Some((r, l, true)),
+                (CmpOp::Lt, false, true) => Some((l, r, false)),
+                (CmpOp::Gt, true, false) => Some((r, l, false)),
+                _ => None,
+            }
+        };
+        let ((x1, b1, low1), (x2, b2, low2)) = (bound(*a)?, bound(*b)?);
+        if x1 != x2 || low1 == low2 {
+            return None;
+        }
+        let (lo, hi) = if low1 { (b1, b2) } else { (b2, b1) };
+        let (l, h) = (self.constant_value(lo)?, self.constant_value(hi)?);
+        let (largest, least) = match self.scalar {
+            Scalar::F32 => (f32::MAX as f64, f32::MIN_POSITIVE as f64),
+            Scalar::F64 => (f64::MAX, f64::MIN_POSITIVE),
+        };
+        let bits = |v: f64| match self.scalar {
+            Scalar::F32 => u64::from((v as f32).to_bits()),
+            Scalar::F64 => v.to_bits(),
+        };
+        let lo_ok = (l == 0.0 && l.is_sign_positive()) || l >= least;
+        let apart = bits(h).checked_sub(bits(l)).is_some_and(|d| d >= 2);
+        (lo_ok && h <= largest / 2.0 && apart).then_some((x1, lo, hi))
+    }
+
+    /// The comparisons an open-range test counts, as `&` of its two comparisons would: its
+    /// own, and each comparison's not bound already.
+    fn comparisons_of_range(&self, id: Id) -> usize {
+        let Node::And(a, b) = self.g.node(id) else {
+            return 0;
+        };
+        1 + usize::from(!self.bound(*a)) + usize::from(!self.bound(*b))
+    }
+
+    /// The open-range test `(x, lo, hi)` (`open_range`) on the bits: x's bits minus lo's, less
+    /// one, below hi's minus lo's, less one, as unsigned integers (wrapping below lo); `inside`
+    /// false gives its negation.
+    fn bits_in_range(
+        &mut self,
+        (x, lo, hi): (Id, Id, Id),
+        inside: bool,
+        ops: &mut OpCount,
+    ) -> TokenStream {
+        let x = self.render(x, ops);
+        let x = self.wrap(x, ATOM);
+        let lo = self.render(lo, ops);
+        let lo = self.wrap(lo, ATOM);
+        let hi = self.render(hi, ops);
+        let hi = self.wrap(hi, ATOM);
+        let op = if inside {
+            quote! { < }
+        } else {
+            quote! { >= }
+        };
+        quote! {
+            #x.to_bits().wrapping_sub(#lo.to_bits() + 1) #op #hi.to_bits() - #lo.to_bits() - 1
+        }
+    }
+
     fn render(&mut self, id: Id, ops: &mut OpCount) -> (TokenStream, u8) {
         if let Some(name) = self.names.get(&id) {
             return (quote! { #name }, ATOM);
@@ -857,6 +965,10 @@ impl Emitter<'_> {
     }
 
     fn render_node(&mut self, id: Id, ops: &mut OpCount) -> (TokenStream, u8) {
+        if let Some(range) = self.open_range(id) {
+            ops.cmp += self.comparisons_of_range(id);
+            return (self.bits_in_range(range, true, ops), CMP);
+        }
         let node = self.g.node(id).clone();
         let ty = self.scalar.ident();
         match node {
@@ -878,6 +990,12 @@ impl Emitter<'_> {
             }
             Node::Not(a) => {
                 ops.cmp += 1;
+                if !self.bound(a) {
+                    if let Some(range) = self.open_range(a) {
+                        ops.cmp += self.comparisons_of_range(a);
+                        return (self.bits_in_range(range, false, ops), CMP);
+                    }
+                }
                 self.negated_comparison |= matches!(self.g.node(a), Node::Cmp(..));
                 let x = self.render(a, ops);
                 let x = self.wrap(x, UNARY);

@@ -702,3 +702,108 @@ fn sign_flips_go_to_factors_that_are_ready_first() {
         }
     }
 }
+
+const RANGE_MAIN: &str = r#"
+#[path = "probe.rs"]
+mod probe;
+
+fn main() {
+    let lo: T = T::EPSILON * T::EPSILON;
+    let hi: T = 1.0 / lo;
+    // The bounds, their neighbours, every class of float, and random bit patterns.
+    let mut xs: Vec<T> = vec![
+        0.0, -0.0, T::MIN_POSITIVE, -T::MIN_POSITIVE, T::MIN_POSITIVE / 8.0, 1.0, -1.0,
+        T::MAX, -T::MAX, T::INFINITY, -T::INFINITY, T::NAN, -T::NAN,
+        T::from_bits(!0), T::from_bits(!0 >> 1), 0.5, 0.9999, -0.5,
+    ];
+    for b in [lo, hi, -lo, -hi] {
+        let bits = b.to_bits();
+        for d in 0..4 {
+            xs.push(T::from_bits(bits - d));
+            xs.push(T::from_bits(bits + d));
+        }
+    }
+    let mut r: u64 = 0x9E37_79B9_7F4A_7C15;
+    for _ in 0..1_000_000 {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        xs.push(T::from_bits(r as Bits));
+    }
+    for x in xs {
+        let inside = x > lo && x < hi;
+        let probes = [
+            ("in_range_probe", probe::in_range_probe(x), inside),
+            ("out_of_range_probe", probe::out_of_range_probe(x), !inside),
+            ("signed_range_probe", probe::signed_range_probe(x), x > -1.0 && x < 1.0),
+        ];
+        for (name, got, want) in probes {
+            assert_eq!(got, if want { 1.0 } else { 0.0 }, "{name}({x:e}), bits {:#x}", x.to_bits());
+        }
+    }
+    println!("ok");
+}
+"#;
+
+#[test]
+fn a_range_of_constants_is_tested_on_the_bits_as_the_floats_would_be() {
+    let probes = "
+/// 1 inside (ε², 1/ε²).
+#[row(2)]
+pub fn in_range_probe(x: Scalar) -> Scalar {
+    if x > eps() * eps() && x < 1 / (eps() * eps()) { 1 } else { 0 }
+}
+
+/// 1 outside it: the comparisons the other way round, in the other order, negated.
+#[row(2)]
+pub fn out_of_range_probe(x: Scalar) -> Scalar {
+    if !(1 / (eps() * eps()) > x && eps() * eps() < x) { 1 } else { 0 }
+}
+
+/// A range reaching below zero, whose floats do not order as their bits.
+#[row(2)]
+pub fn signed_range_probe(x: Scalar) -> Scalar {
+    if x > -1 && x < 1 { 1 } else { 0 }
+}
+";
+    for scalar in ["f32", "f64"] {
+        let dir = scratch(&format!("range_{scalar}"));
+        let spec_path = dir.join("probe.qspec");
+        std::fs::write(
+            &spec_path,
+            format!("{}\n{probes}", quatspec_core::SPEC_SOURCE),
+        )
+        .expect("write spec");
+        let spec_arg = spec_path.to_string_lossy().into_owned();
+        let src = emit(
+            &dir,
+            "probe.rs",
+            &[
+                "--layout",
+                "sv",
+                "--scalar",
+                scalar,
+                "--spec",
+                &spec_arg,
+                "--functions",
+                "in_range_probe,out_of_range_probe,signed_range_probe",
+            ],
+        );
+        for (function, on_bits) in [
+            ("in_range_probe", true),
+            ("out_of_range_probe", true),
+            ("signed_range_probe", false),
+        ] {
+            let body = function_body(&src, function);
+            assert_eq!(
+                body.contains(".to_bits()"),
+                on_bits,
+                "{scalar} {function}, tested on the bits: {on_bits}?\n{body}"
+            );
+        }
+        let bits = if scalar == "f32" { "u32" } else { "u64" };
+        let main = format!("type T = {scalar};\ntype Bits = {bits};\n{RANGE_MAIN}");
+        let out = build_and_run(&dir, &main, &format!("range {scalar}"));
+        assert_eq!(out.trim(), "ok");
+    }
+}
