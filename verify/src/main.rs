@@ -43,6 +43,13 @@ fn main() -> ExitCode {
     let checks = quatspec_verify::audit(&spec, &opts);
     let hash = quatspec_core::sha256::sha256_hex(spec.source.as_bytes());
     println!("quatspec audit of {} (sha256 {hash})", spec.file);
+    // The generated code's float functions (its `math` module takes std where both are on).
+    let math = if cfg!(feature = "std") {
+        "the standard library"
+    } else {
+        "libm, as in the no_std build"
+    };
+    println!("Float functions of the generated code: {math}.");
     println!(
         "Checks so far: every #[equals] claim of the spec and every literal form against its \
          generated function, numerically in f64 on both layouts ({} hard + {} random cases each).",
