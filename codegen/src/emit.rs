@@ -265,6 +265,7 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         cold_count: 0,
         funcs: BTreeSet::new(),
         negated_comparison: false,
+        facts: HashMap::new(),
     };
     let head = em.destructure(outputs, params, layout);
     let (body, exprs, ops) = em.region(outputs);
@@ -299,6 +300,9 @@ struct Emitter<'g> {
     cold_count: usize,
     funcs: BTreeSet<Func>,
     negated_comparison: bool,
+    /// The conditions known inside the arm being emitted (true in a `then` arm, false in an
+    /// `else` arm, with what follows from them: `known`).
+    facts: HashMap<Id, bool>,
 }
 
 /// Calls `f` on every identifier in `ts`, groups included.
@@ -537,6 +541,46 @@ impl Emitter<'_> {
             let node = self.g.node(id).clone();
             match node {
                 Node::Proj(..) => {}
+                // A branch on a condition that an enclosing arm decides (pow's scaled arm
+                // tested again inside the common one): only the arm that runs, inline.
+                Node::Branch {
+                    cond, then, els, ..
+                } if self.known(cond).is_some() => {
+                    let arm = if self.known(cond) == Some(true) {
+                        then
+                    } else {
+                        els
+                    };
+                    let saved = self.names.clone();
+                    let (s, e, o) = self.region(&arm);
+                    self.names = saved;
+                    ops = ops.plus(o);
+                    stmts.extend(s);
+                    for (i, e) in e.into_iter().enumerate() {
+                        let proj = self
+                            .g
+                            .nodes()
+                            .iter()
+                            .position(|n| *n == Node::Proj(id, i as u16))
+                            .map(|p| Id(p as u32))
+                            .filter(|p| in_s.contains_key(p));
+                        if let Some(p) = proj {
+                            // A value the arm bound already is read by its name.
+                            if let Ok(name) = syn::parse2::<Ident>(e.clone()) {
+                                self.names.insert(p, name);
+                                continue;
+                            }
+                            let name = self.fresh();
+                            stmts.push(Stmt {
+                                tokens: quote! { let #name = #e; },
+                                names: vec![Some(name.clone())],
+                                rhs: e,
+                                branch: None,
+                            });
+                            self.names.insert(p, name);
+                        }
+                    }
+                }
                 Node::Branch {
                     cond,
                     then,
@@ -545,9 +589,14 @@ impl Emitter<'_> {
                 } => {
                     let (c, _) = self.render(cond, &mut ops);
                     let saved = self.names.clone();
+                    let facts = self.facts.clone();
+                    self.learn(cond, true);
                     let (ts, te, to) = self.region(&then);
+                    self.facts = facts.clone();
                     self.names = saved.clone();
+                    self.learn(cond, false);
                     let (es, ee, eo) = self.region(&els);
+                    self.facts = facts;
                     self.names = saved.clone();
                     // An `unlikely` arm runs out of line, rarely: the count is the other one's.
                     ops = ops.plus(if cold { eo } else { to.costlier(eo) });
@@ -623,6 +672,48 @@ impl Emitter<'_> {
         }
         let exprs = roots.iter().map(|&r| self.render(r, &mut ops).0).collect();
         (stmts, exprs, ops)
+    }
+
+    /// Records that `cond` is `value` where the code being emitted runs, with what follows:
+    /// the operand of a negation, both sides of a true `&` and of a false `|`.
+    fn learn(&mut self, cond: Id, value: bool) {
+        self.facts.insert(cond, value);
+        match self.g.node(cond) {
+            Node::Not(a) => self.learn(*a, !value),
+            Node::And(a, b) if value => {
+                let (a, b) = (*a, *b);
+                self.learn(a, true);
+                self.learn(b, true);
+            }
+            Node::Or(a, b) if !value => {
+                let (a, b) = (*a, *b);
+                self.learn(a, false);
+                self.learn(b, false);
+            }
+            _ => {}
+        }
+    }
+
+    /// The value of `cond` where the code being emitted runs, if an enclosing arm decides it.
+    fn known(&self, cond: Id) -> Option<bool> {
+        if let Some(v) = self.facts.get(&cond) {
+            return Some(*v);
+        }
+        match self.g.node(cond) {
+            Node::Not(a) => self.known(*a).map(|v| !v),
+            Node::BoolConst(v) => Some(*v),
+            // `&` is false if either side is, true if both are; `|` the other way round.
+            Node::And(a, b) | Node::Or(a, b) => {
+                let absorbing = matches!(self.g.node(cond), Node::Or(..));
+                let (x, y) = (self.known(*a), self.known(*b));
+                if x == Some(absorbing) || y == Some(absorbing) {
+                    Some(absorbing)
+                } else {
+                    x.zip(y).map(|_| !absorbing)
+                }
+            }
+            _ => None,
+        }
     }
 
     /// The cold arm `body` (computing `outputs`) as a function of its own, `#[cold]` and never
@@ -953,6 +1044,9 @@ impl Emitter<'_> {
         if let Some(name) = self.names.get(&id) {
             return (quote! { #name }, ATOM);
         }
+        if let Some(v) = self.known(id).filter(|_| !self.g.node(id).is_leaf()) {
+            return (quote! { #v }, ATOM);
+        }
         if self.is_constant(id) && !self.g.node(id).is_leaf() {
             let mut uncounted = OpCount::default();
             let mut saved = std::mem::take(&mut self.funcs);
@@ -1064,6 +1158,15 @@ impl Emitter<'_> {
             // then fuses sin(x) and cos(x) into `sincos` only where both fall in one block, and
             // it cannot turn the branch into a selection of values (measured in slerp).
             Node::And(a, b) | Node::Or(a, b) => {
+                // An operand an enclosing arm decides to be true in `&`, false in `|`, leaves
+                // the other one.
+                let neutral = matches!(node, Node::And(..));
+                if self.known(a) == Some(neutral) {
+                    return self.render(b, ops);
+                }
+                if self.known(b) == Some(neutral) {
+                    return self.render(a, ops);
+                }
                 ops.cmp += 1;
                 let (prec, op) = if matches!(node, Node::And(..)) {
                     (AND, quote! { & })

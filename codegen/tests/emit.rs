@@ -807,3 +807,60 @@ pub fn signed_range_probe(x: Scalar) -> Scalar {
         assert_eq!(out.trim(), "ok");
     }
 }
+
+#[test]
+fn a_branch_that_an_enclosing_arm_decides_is_emitted_as_that_arm() {
+    let probe = "
+/// Each arm tests its own condition again, the else arm through a negation and a conjunction.
+#[row(2)]
+pub fn nested_probe(x: Scalar) -> Scalar {
+    if x > 1 {
+        if x > 1 { 2 * x } else { 3 * x }
+    } else {
+        if !(x > 1) && x < 5 { 4 * x } else { 5 * x }
+    }
+}
+";
+    let dir = scratch("nested_branch");
+    let spec_path = dir.join("nested.qspec");
+    std::fs::write(
+        &spec_path,
+        format!("{}\n{probe}", quatspec_core::SPEC_SOURCE),
+    )
+    .expect("write spec");
+    let spec_arg = spec_path.to_string_lossy().into_owned();
+    let src = emit(
+        &dir,
+        "probe.rs",
+        &[
+            "--layout",
+            "sv",
+            "--scalar",
+            "f64",
+            "--spec",
+            &spec_arg,
+            "--functions",
+            "nested_probe",
+        ],
+    );
+    let body = function_body(&src, "nested_probe");
+    // The inner test of the else arm keeps only its second comparison, x < 5, which no arm
+    // decides; the then arm's inner test is gone with its else arm.
+    assert_eq!(body.matches("if ").count(), 2, "{body}");
+    assert!(!body.contains("3.0 * x") && !body.contains('!'), "{body}");
+    assert!(body.contains("if x < 5.0 {"), "{body}");
+    let main = r#"
+#[path = "probe.rs"]
+mod probe;
+
+fn main() {
+    for (x, want) in [(2.0, 4.0), (1.0, 4.0), (0.5, 2.0), (-3.0, -12.0), (1e300, 2e300)] {
+        assert_eq!(probe::nested_probe(x), want, "x = {x}");
+    }
+    // NaN: x > 1 is false, !(x > 1) true, x < 5 false: the last arm, 5 x.
+    assert!(probe::nested_probe(f64::NAN).is_nan());
+    println!("ok");
+}
+"#;
+    assert_eq!(build_and_run(&dir, main, "nested branches").trim(), "ok");
+}
