@@ -266,6 +266,7 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         funcs: BTreeSet::new(),
         negated_comparison: false,
         facts: HashMap::new(),
+        constants: Constants::of(g, scalar),
     };
     let head = em.destructure(outputs, params, layout);
     let (body, exprs, ops) = em.region(outputs);
@@ -303,6 +304,63 @@ struct Emitter<'g> {
     /// The conditions known inside the arm being emitted (true in a `then` arm, false in an
     /// `else` arm, with what follows from them: `known`).
     facts: HashMap<Id, bool>,
+    constants: Constants,
+}
+
+/// Which nodes depend on no input, and the values of those the generator can evaluate, for
+/// every node of a graph: one pass in the order of the nodes, whose operands come before them,
+/// where a recursion through shared operands would take exponential time (a chain of
+/// `let k1 = k0 * k0 + k0;` forty deep).
+struct Constants {
+    /// The node depends on no input: the compiler folds it, so it costs no operation.
+    constant: Vec<bool>,
+    /// Its value in the scalar type, where it is formed only of rationals, the type's
+    /// constants, the four operations and square roots (each correctly rounded, so that
+    /// rounding the `f64` result of each step to `f32` gives the `f32` result).
+    value: Vec<Option<f64>>,
+}
+
+impl Constants {
+    fn of(g: &Graph, scalar: Scalar) -> Constants {
+        let round = |v: f64| match scalar {
+            Scalar::F32 => v as f32 as f64,
+            Scalar::F64 => v,
+        };
+        let n = g.nodes().len();
+        let mut c = Constants {
+            constant: Vec::with_capacity(n),
+            value: Vec::with_capacity(n),
+        };
+        for node in g.nodes() {
+            let constant = match node {
+                Node::Const(_) | Node::TypeConst(_) | Node::BoolConst(_) => true,
+                Node::Input { .. } | Node::Branch { .. } | Node::Proj(..) => false,
+                n => n
+                    .eager_operands()
+                    .iter()
+                    .all(|o| c.constant.get(o.0 as usize).copied().unwrap_or(false)),
+            };
+            let v = |i: &Id| c.value.get(i.0 as usize).copied().flatten();
+            let value = match node {
+                Node::Const(r) => Some(r.to_f64()),
+                Node::TypeConst(t) => Some(match (scalar, t) {
+                    (Scalar::F32, TypeConst::Eps) => f32::EPSILON as f64,
+                    (Scalar::F32, TypeConst::MinPositive) => f32::MIN_POSITIVE as f64,
+                    (Scalar::F64, t) => t.f64_value(),
+                }),
+                Node::Neg(a) => v(a).map(|a| -a),
+                Node::Add(a, b) => v(a).zip(v(b)).map(|(a, b)| a + b),
+                Node::Sub(a, b) => v(a).zip(v(b)).map(|(a, b)| a - b),
+                Node::Mul(a, b) => v(a).zip(v(b)).map(|(a, b)| a * b),
+                Node::Div(a, b) => v(a).zip(v(b)).map(|(a, b)| a / b),
+                Node::Call(Func::Sqrt, args) => args.first().and_then(v).map(f64::sqrt),
+                _ => None,
+            };
+            c.constant.push(constant);
+            c.value.push(value.map(round));
+        }
+        c
+    }
 }
 
 /// Calls `f` on every identifier in `ts`, groups included.
@@ -677,7 +735,10 @@ impl Emitter<'_> {
     /// Records that `cond` is `value` where the code being emitted runs, with what follows:
     /// the operand of a negation, both sides of a true `&` and of a false `|`.
     fn learn(&mut self, cond: Id, value: bool) {
-        self.facts.insert(cond, value);
+        // Once per fact: a chain of `c1 = c0 && c0` reaches c0 on every path.
+        if self.facts.insert(cond, value) == Some(value) {
+            return;
+        }
         match self.g.node(cond) {
             Node::Not(a) => self.learn(*a, !value),
             Node::And(a, b) if value => {
@@ -696,16 +757,28 @@ impl Emitter<'_> {
 
     /// The value of `cond` where the code being emitted runs, if an enclosing arm decides it.
     fn known(&self, cond: Id) -> Option<bool> {
+        self.known_within(cond, 8)
+    }
+
+    /// `known`, looking through at most `depth` negations, `&` and `|` (so that its time stays
+    /// bounded where they share operands).
+    fn known_within(&self, cond: Id, depth: u32) -> Option<bool> {
         if let Some(v) = self.facts.get(&cond) {
             return Some(*v);
         }
+        if let Node::BoolConst(v) = self.g.node(cond) {
+            return Some(*v);
+        }
+        if self.facts.is_empty() || depth == 0 {
+            return None;
+        }
+        let known = |a: Id| self.known_within(a, depth - 1);
         match self.g.node(cond) {
-            Node::Not(a) => self.known(*a).map(|v| !v),
-            Node::BoolConst(v) => Some(*v),
+            Node::Not(a) => known(*a).map(|v| !v),
             // `&` is false if either side is, true if both are; `|` the other way round.
             Node::And(a, b) | Node::Or(a, b) => {
                 let absorbing = matches!(self.g.node(cond), Node::Or(..));
-                let (x, y) = (self.known(*a), self.known(*b));
+                let (x, y) = (known(*a), known(*b));
                 if x == Some(absorbing) || y == Some(absorbing) {
                     Some(absorbing)
                 } else {
@@ -925,38 +998,12 @@ impl Emitter<'_> {
 
     /// Whether a node depends on no input: the compiler folds it, so it costs no operation.
     fn is_constant(&self, id: Id) -> bool {
-        match self.g.node(id) {
-            Node::Const(_) | Node::TypeConst(_) | Node::BoolConst(_) => true,
-            Node::Input { .. } | Node::Branch { .. } | Node::Proj(..) => false,
-            n => n.eager_operands().iter().all(|o| self.is_constant(*o)),
-        }
+        self.constants.constant[id.0 as usize]
     }
 
-    /// The value of a constant node in the scalar type, where it is formed only of rationals,
-    /// the type's constants, the four operations and square roots (each correctly rounded, so
-    /// that rounding the `f64` result of each step to `f32` gives the `f32` result).
+    /// The value of a constant node in the scalar type (`Constants`), if it has one here.
     fn constant_value(&self, id: Id) -> Option<f64> {
-        let round = |v: f64| match self.scalar {
-            Scalar::F32 => v as f32 as f64,
-            Scalar::F64 => v,
-        };
-        let v = |i: Id| self.constant_value(i);
-        let out = match self.g.node(id) {
-            Node::Const(r) => r.to_f64(),
-            Node::TypeConst(c) => match (self.scalar, c) {
-                (Scalar::F32, TypeConst::Eps) => f32::EPSILON as f64,
-                (Scalar::F32, TypeConst::MinPositive) => f32::MIN_POSITIVE as f64,
-                (Scalar::F64, c) => c.f64_value(),
-            },
-            Node::Neg(a) => -v(*a)?,
-            Node::Add(a, b) => v(*a)? + v(*b)?,
-            Node::Sub(a, b) => v(*a)? - v(*b)?,
-            Node::Mul(a, b) => v(*a)? * v(*b)?,
-            Node::Div(a, b) => v(*a)? / v(*b)?,
-            Node::Call(Func::Sqrt, args) => v(*args.first()?)?.sqrt(),
-            _ => return None,
-        };
-        Some(round(out))
+        self.constants.value[id.0 as usize]
     }
 
     /// `x > lo && x < hi` (either comparison written either way round, in either order) for a

@@ -864,3 +864,66 @@ fn main() {
 "#;
     assert_eq!(build_and_run(&dir, main, "nested branches").trim(), "ok");
 }
+
+#[test]
+fn a_deep_chain_of_shared_values_is_emitted_promptly() {
+    // Each binding uses the one before twice: 40 nodes, 2^40 paths. The generator's passes over
+    // the graph visit each node once (a recursion through both operands took 5 s at 16 deep and
+    // did not end at 20).
+    let chain = |init: &str, step: &str| -> String {
+        let mut s = format!("    let k0 = {init};\n");
+        for i in 1..=40 {
+            s += &format!(
+                "    let k{i} = {};\n",
+                step.replace('k', &format!("k{}", i - 1))
+            );
+        }
+        s
+    };
+    let probe = format!(
+        "
+/// Deep chains of shared constants, of shared values, and of shared conditions.
+#[row(2)]
+pub fn deep_probe(x: Scalar) -> Scalar {{
+{}{}    let c0 = x > 0;
+{}    if c40 && x < 1 / (eps() * eps()) {{ x * k40 }} else {{ x }}
+}}
+",
+        chain("eps()", "k * k + k"),
+        chain("x", "k * k + k").replace("let k", "let y"),
+        (1..=40)
+            .map(|i| format!("    let c{i} = c{} && c{};\n", i - 1, i - 1))
+            .collect::<String>(),
+    );
+    let dir = scratch("deep_chain");
+    let spec_path = dir.join("deep.qspec");
+    std::fs::write(
+        &spec_path,
+        format!("{}\n{probe}", quatspec_core::SPEC_SOURCE),
+    )
+    .expect("write spec");
+    let out = dir.join("deep.rs");
+    let mut child = gen()
+        .args(["emit", "--layout", "sv", "--scalar", "f64", "--spec"])
+        .arg(&spec_path)
+        .args(["--functions", "deep_probe", "--out"])
+        .arg(&out)
+        .spawn()
+        .expect("run quatspec-gen");
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait for quatspec-gen") {
+            break status;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("quatspec-gen emit took over 60 s on a chain of 40 shared bindings");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    assert!(
+        status.success(),
+        "quatspec-gen emit failed on the deep chains"
+    );
+    compile(&dir, "deep.rs", "lib");
+}
