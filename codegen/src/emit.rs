@@ -628,14 +628,7 @@ impl Emitter<'_> {
                                 self.names.insert(p, name);
                                 continue;
                             }
-                            let name = self.fresh();
-                            stmts.push(Stmt {
-                                tokens: quote! { let #name = #e; },
-                                names: vec![Some(name.clone())],
-                                rhs: e,
-                                branch: None,
-                            });
-                            self.names.insert(p, name);
+                            self.bind(&mut stmts, p, e);
                         }
                     }
                 }
@@ -716,20 +709,25 @@ impl Emitter<'_> {
                 _ => {
                     if uses.get(&id).copied().unwrap_or(0) > 1 || force.contains(&id) {
                         let (e, _) = self.render(id, &mut ops);
-                        let name = self.fresh();
-                        stmts.push(Stmt {
-                            tokens: quote! { let #name = #e; },
-                            names: vec![Some(name.clone())],
-                            rhs: e,
-                            branch: None,
-                        });
-                        self.names.insert(id, name);
+                        self.bind(&mut stmts, id, e);
                     }
                 }
             }
         }
         let exprs = roots.iter().map(|&r| self.render(r, &mut ops).0).collect();
         (stmts, exprs, ops)
+    }
+
+    /// `let tN = e;` for node `id`, which reads `tN` from then on.
+    fn bind(&mut self, stmts: &mut Vec<Stmt>, id: Id, e: TokenStream) {
+        let name = self.fresh();
+        stmts.push(Stmt {
+            tokens: quote! { let #name = #e; },
+            names: vec![Some(name.clone())],
+            rhs: e,
+            branch: None,
+        });
+        self.names.insert(id, name);
     }
 
     /// Records that `cond` is `value` where the code being emitted runs, with what follows:

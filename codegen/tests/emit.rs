@@ -100,6 +100,33 @@ fn function_body<'a>(src: &'a str, function: &str) -> &'a str {
     &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)]
 }
 
+/// Writes the project's spec with `probes` appended to `dir/file` and returns its path, for
+/// `--spec`.
+fn spec_with(dir: &Path, file: &str, probes: &str) -> String {
+    let path = dir.join(file);
+    std::fs::write(&path, format!("{}\n{probes}", quatspec_core::SPEC_SOURCE))
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    path.to_string_lossy().into_owned()
+}
+
+/// Emits `functions` of the spec file `spec` into `dir/probe.rs` (sv layout) and returns its text.
+fn emit_probes(dir: &Path, scalar: &str, spec: &str, functions: &str) -> String {
+    emit(
+        dir,
+        "probe.rs",
+        &[
+            "--layout",
+            "sv",
+            "--scalar",
+            scalar,
+            "--spec",
+            spec,
+            "--functions",
+            functions,
+        ],
+    )
+}
+
 #[test]
 fn every_layout_and_scalar_compiles_alone() {
     let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
@@ -768,26 +795,12 @@ pub fn signed_range_probe(x: Scalar) -> Scalar {
 ";
     for scalar in ["f32", "f64"] {
         let dir = scratch(&format!("range_{scalar}"));
-        let spec_path = dir.join("probe.qspec");
-        std::fs::write(
-            &spec_path,
-            format!("{}\n{probes}", quatspec_core::SPEC_SOURCE),
-        )
-        .expect("write spec");
-        let spec_arg = spec_path.to_string_lossy().into_owned();
-        let src = emit(
+        let spec = spec_with(&dir, "probe.qspec", probes);
+        let src = emit_probes(
             &dir,
-            "probe.rs",
-            &[
-                "--layout",
-                "sv",
-                "--scalar",
-                scalar,
-                "--spec",
-                &spec_arg,
-                "--functions",
-                "in_range_probe,out_of_range_probe,signed_range_probe",
-            ],
+            scalar,
+            &spec,
+            "in_range_probe,out_of_range_probe,signed_range_probe",
         );
         for (function, on_bits) in [
             ("in_range_probe", true),
@@ -822,27 +835,8 @@ pub fn nested_probe(x: Scalar) -> Scalar {
 }
 ";
     let dir = scratch("nested_branch");
-    let spec_path = dir.join("nested.qspec");
-    std::fs::write(
-        &spec_path,
-        format!("{}\n{probe}", quatspec_core::SPEC_SOURCE),
-    )
-    .expect("write spec");
-    let spec_arg = spec_path.to_string_lossy().into_owned();
-    let src = emit(
-        &dir,
-        "probe.rs",
-        &[
-            "--layout",
-            "sv",
-            "--scalar",
-            "f64",
-            "--spec",
-            &spec_arg,
-            "--functions",
-            "nested_probe",
-        ],
-    );
+    let spec = spec_with(&dir, "nested.qspec", probe);
+    let src = emit_probes(&dir, "f64", &spec, "nested_probe");
     let body = function_body(&src, "nested_probe");
     // The inner test of the else arm keeps only its second comparison, x < 5, which no arm
     // decides; the then arm's inner test is gone with its else arm.
@@ -896,16 +890,11 @@ pub fn deep_probe(x: Scalar) -> Scalar {{
             .collect::<String>(),
     );
     let dir = scratch("deep_chain");
-    let spec_path = dir.join("deep.qspec");
-    std::fs::write(
-        &spec_path,
-        format!("{}\n{probe}", quatspec_core::SPEC_SOURCE),
-    )
-    .expect("write spec");
+    let spec = spec_with(&dir, "deep.qspec", &probe);
     let out = dir.join("deep.rs");
     let mut child = gen()
         .args(["emit", "--layout", "sv", "--scalar", "f64", "--spec"])
-        .arg(&spec_path)
+        .arg(&spec)
         .args(["--functions", "deep_probe", "--out"])
         .arg(&out)
         .spawn()
