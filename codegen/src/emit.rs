@@ -5,7 +5,7 @@
 //! arms needs are computed inside that arm, so untaken work is not done; a function whose
 //! result is a branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap, VecDeque};
 use std::fmt;
 
 use proc_macro2::{Ident, Span, TokenStream};
@@ -268,8 +268,16 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         facts: HashMap::new(),
         constants: Constants::of(g, scalar),
     };
-    let head = em.destructure(outputs, params, layout);
+    // Every component named first; once the body is emitted, those it reads are bound.
+    em.destructure(params, layout, &|_| true);
     let (body, exprs, ops) = em.region(outputs);
+    let mut read: BTreeSet<String> = BTreeSet::new();
+    for ts in body.iter().map(|s| &s.tokens).chain(&exprs) {
+        collect_idents(ts, &mut |i| {
+            read.insert(i.to_string());
+        });
+    }
+    let head = em.destructure(params, layout, &|name| read.contains(name));
     let single = (exprs.len() == 1).then(|| {
         let (s, v) = tail(body.clone(), &exprs, Shape::Tuple);
         (head.iter().cloned().chain(s).collect(), v)
@@ -307,6 +315,23 @@ struct Emitter<'g> {
     constants: Constants,
 }
 
+/// How the generated code writes a rational constant: whether it is negative (then written
+/// `-` and its magnitude), and its magnitude as an exact decimal, or as the quotient of two
+/// integers (`n.0 / d.0`), which the code divides in the scalar type.
+enum Written {
+    Decimal(String),
+    Quotient(String, String),
+}
+
+fn written(r: Rational) -> (bool, Written) {
+    let a = Rational::new(r.num().abs(), r.den()).unwrap_or(r);
+    let magnitude = match a.exact_decimal() {
+        Some(d) => Written::Decimal(d),
+        None => Written::Quotient(format!("{}.0", a.num()), format!("{}.0", a.den())),
+    };
+    (r.num() < 0, magnitude)
+}
+
 /// Which nodes depend on no input, and the values of those the generator can evaluate, for
 /// every node of a graph: one pass in the order of the nodes, whose operands come before them,
 /// where a recursion through shared operands would take exponential time (a chain of
@@ -315,8 +340,12 @@ struct Constants {
     /// The node depends on no input: the compiler folds it, so it costs no operation.
     constant: Vec<bool>,
     /// Its value in the scalar type, where it is formed only of rationals, the type's
-    /// constants, the four operations and square roots (each correctly rounded, so that
-    /// rounding the `f64` result of each step to `f32` gives the `f32` result).
+    /// constants, the four operations and square roots: the value the generated code computes.
+    /// A rational is parsed from the literal the code writes (`Written`), as the compiler
+    /// parses it (correctly rounded to the type, not through `f64`, which can round twice:
+    /// 1 + 2^-24 + 2^-60 is 1 + 2^-23 in f32 and 1 through f64); the operations are correctly
+    /// rounded, so that rounding the `f64` result of each step on `f32` values to `f32` gives
+    /// the `f32` result (an `f64` carries more than 2·24 + 2 bits).
     value: Vec<Option<f64>>,
 }
 
@@ -342,7 +371,18 @@ impl Constants {
             };
             let v = |i: &Id| c.value.get(i.0 as usize).copied().flatten();
             let value = match node {
-                Node::Const(r) => Some(r.to_f64()),
+                Node::Const(r) => {
+                    let parse = |t: &str| match scalar {
+                        Scalar::F32 => t.parse::<f32>().ok().map(f64::from),
+                        Scalar::F64 => t.parse::<f64>().ok(),
+                    };
+                    let (negative, written) = written(*r);
+                    let magnitude = match written {
+                        Written::Decimal(d) => parse(&d),
+                        Written::Quotient(n, d) => parse(&n).zip(parse(&d)).map(|(n, d)| n / d),
+                    };
+                    magnitude.map(|m| if negative { -m } else { m })
+                }
                 Node::TypeConst(t) => Some(match (scalar, t) {
                     (Scalar::F32, TypeConst::Eps) => f32::EPSILON as f64,
                     (Scalar::F32, TypeConst::MinPositive) => f32::MIN_POSITIVE as f64,
@@ -390,22 +430,14 @@ fn ident(s: &str) -> Ident {
 }
 
 impl Emitter<'_> {
-    /// `let [q_s, q_x, ..] = q;` for each parameter, naming only the components used.
+    /// `let [q_s, q_x, ..] = q;` for each parameter, naming the components whose names `read`
+    /// accepts (`_` for the others), and recording their names for the code that reads them.
     fn destructure(
         &mut self,
-        outputs: &[Id],
         params: &[Param],
         layout: Layout,
+        read: &dyn Fn(&str) -> bool,
     ) -> Vec<TokenStream> {
-        let reach = self.g.reachable(outputs);
-        let mut used: BTreeSet<(u16, u16)> = BTreeSet::new();
-        for (i, n) in self.g.nodes().iter().enumerate() {
-            if let Node::Input { param, index } = n {
-                if reach[i] {
-                    used.insert((*param, *index));
-                }
-            }
-        }
         let mut stmts = Vec::new();
         for (pi, p) in params.iter().enumerate() {
             let pi16 = pi as u16;
@@ -422,7 +454,18 @@ impl Emitter<'_> {
                     _ => names[index].clone(),
                 }
             };
-            let any = used.iter().any(|(q, _)| *q == pi16);
+            let count = match p.ty {
+                Type::Mat3 => 9,
+                Type::Mat4 => 16,
+                _ => p.ty.components(),
+            };
+            let used: BTreeSet<usize> = (0..count)
+                .filter(|&i| match p.ty {
+                    Type::Scalar | Type::Bool => read(&p.name),
+                    _ => read(&name_at(i)),
+                })
+                .collect();
+            let any = !used.is_empty();
             match p.ty {
                 Type::Scalar | Type::Bool => {
                     if any {
@@ -434,7 +477,7 @@ impl Emitter<'_> {
                 _ if !any => stmts.push(quote! { let _ = #pname; }),
                 _ => {
                     let mut pat = |index: usize| -> TokenStream {
-                        if used.contains(&(pi16, index as u16)) {
+                        if used.contains(&index) {
                             let id = ident(&name_at(index));
                             self.inputs.insert((pi16, index as u16), id.clone());
                             quote! { #id }
@@ -482,6 +525,8 @@ impl Emitter<'_> {
         // The nodes this region computes: reachable from the roots without entering branch arms.
         let mut in_s: HashMap<Id, usize> = HashMap::new();
         let mut order_seen: Vec<Id> = Vec::new();
+        let roots: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
+        let roots = &roots[..];
         let mut stack: Vec<Id> = roots.iter().rev().copied().collect();
         while let Some(id) = stack.pop() {
             if self.bound(id) || in_s.contains_key(&id) {
@@ -489,7 +534,7 @@ impl Emitter<'_> {
             }
             in_s.insert(id, order_seen.len());
             order_seen.push(id);
-            for o in self.g.node(id).eager_operands().into_iter().rev() {
+            for o in self.reads(id).into_iter().rev() {
                 stack.push(o);
             }
         }
@@ -502,9 +547,12 @@ impl Emitter<'_> {
         while k < order_seen.len() {
             let id = order_seen[k];
             k += 1;
-            if let Node::Branch { then, els, .. } = self.g.node(id) {
-                let a = self.eager_reach(then, &in_s);
-                let b = self.eager_reach(els, &in_s);
+            if let Node::Branch {
+                cond, then, els, ..
+            } = self.g.node(id).clone()
+            {
+                let a = self.in_arm(cond, true, |em| em.eager_reach(&then, &in_s));
+                let b = self.in_arm(cond, false, |em| em.eager_reach(&els, &in_s));
                 for c in a.intersection(&b) {
                     if !in_s.contains_key(c) {
                         in_s.insert(*c, order_seen.len());
@@ -515,11 +563,26 @@ impl Emitter<'_> {
         }
         // The outputs of a branch this region computes are bound by its `let (..)` pattern, so
         // arms further on read them from there instead of computing the branch again.
-        let deep = self.g.reachable(roots);
+        let mut arm_reads: Vec<(Id, BTreeSet<Id>)> = Vec::new();
+        for &id in &order_seen {
+            if let Node::Branch {
+                cond, then, els, ..
+            } = self.g.node(id).clone()
+            {
+                let mut reads = self.in_arm(cond, true, |em| em.reached(&then, &in_s));
+                reads.extend(self.in_arm(cond, false, |em| em.reached(&els, &in_s)));
+                arm_reads.push((id, reads));
+            }
+        }
+        let deep: BTreeSet<Id> = arm_reads.iter().flat_map(|(_, r)| r).copied().collect();
         for (i, n) in self.g.nodes().iter().enumerate() {
             if let Node::Proj(b, _) = n {
                 let p = Id(i as u32);
-                if deep[i] && in_s.contains_key(b) && !self.bound(p) && !in_s.contains_key(&p) {
+                if deep.contains(&p)
+                    && in_s.contains_key(b)
+                    && !self.bound(p)
+                    && !in_s.contains_key(&p)
+                {
                     in_s.insert(p, order_seen.len());
                     order_seen.push(p);
                 }
@@ -528,30 +591,18 @@ impl Emitter<'_> {
         // Nodes of this region that a branch arm uses must be computed before the branch.
         let mut extra: HashMap<Id, Vec<Id>> = HashMap::new();
         let mut force: BTreeSet<Id> = BTreeSet::new();
-        for &id in &order_seen {
-            if let Node::Branch { then, els, .. } = self.g.node(id) {
-                let mut arms: Vec<Id> = then.clone();
-                arms.extend(els);
-                let mut deps: BTreeSet<Id> = BTreeSet::new();
-                let mut seen: BTreeSet<Id> = BTreeSet::new();
-                let mut st = arms;
-                while let Some(n) = st.pop() {
-                    if self.bound(n) || !seen.insert(n) {
-                        continue;
-                    }
-                    if in_s.contains_key(&n) {
-                        deps.insert(n);
-                        continue;
-                    }
-                    st.extend(self.g.node(n).all_operands());
-                }
-                force.extend(deps.iter().copied());
-                extra.insert(id, deps.into_iter().collect());
-            }
+        for (id, reads) in &arm_reads {
+            let deps: Vec<Id> = reads
+                .iter()
+                .copied()
+                .filter(|n| in_s.contains_key(n))
+                .collect();
+            force.extend(deps.iter().copied());
+            extra.insert(*id, deps);
         }
         let mut uses: HashMap<Id, usize> = HashMap::new();
         for &id in &order_seen {
-            for o in self.g.node(id).eager_operands() {
+            for o in self.reads(id) {
                 if in_s.contains_key(&o) {
                     *uses.entry(o).or_default() += 1;
                 }
@@ -599,39 +650,6 @@ impl Emitter<'_> {
             let node = self.g.node(id).clone();
             match node {
                 Node::Proj(..) => {}
-                // A branch on a condition that an enclosing arm decides (pow's scaled arm
-                // tested again inside the common one): only the arm that runs, inline.
-                Node::Branch {
-                    cond, then, els, ..
-                } if self.known(cond).is_some() => {
-                    let arm = if self.known(cond) == Some(true) {
-                        then
-                    } else {
-                        els
-                    };
-                    let saved = self.names.clone();
-                    let (s, e, o) = self.region(&arm);
-                    self.names = saved;
-                    ops = ops.plus(o);
-                    stmts.extend(s);
-                    for (i, e) in e.into_iter().enumerate() {
-                        let proj = self
-                            .g
-                            .nodes()
-                            .iter()
-                            .position(|n| *n == Node::Proj(id, i as u16))
-                            .map(|p| Id(p as u32))
-                            .filter(|p| in_s.contains_key(p));
-                        if let Some(p) = proj {
-                            // A value the arm bound already is read by its name.
-                            if let Ok(name) = syn::parse2::<Ident>(e.clone()) {
-                                self.names.insert(p, name);
-                                continue;
-                            }
-                            self.bind(&mut stmts, p, e);
-                        }
-                    }
-                }
                 Node::Branch {
                     cond,
                     then,
@@ -751,6 +769,102 @@ impl Emitter<'_> {
             }
             _ => {}
         }
+    }
+
+    /// Runs `f` with `cond` known to be `value`, as inside that arm of a branch on it.
+    fn in_arm<T>(&mut self, cond: Id, value: bool, f: impl FnOnce(&mut Self) -> T) -> T {
+        let facts = self.facts.clone();
+        self.learn(cond, value);
+        let out = f(self);
+        self.facts = facts;
+        out
+    }
+
+    /// The node that `id` stands for where the code being emitted runs: the output of a branch
+    /// that an enclosing arm decides is that of the arm that runs, and `&` (`|`) with an
+    /// operand known to be true (false) is its other operand. A node bound by name stays.
+    fn resolve(&self, mut id: Id) -> Id {
+        while !self.names.contains_key(&id) {
+            id = match self.g.node(id) {
+                Node::Proj(b, i) => match (self.g.node(*b), self.known_branch(*b)) {
+                    (Node::Branch { then, .. }, Some(true)) => then[*i as usize],
+                    (Node::Branch { els, .. }, Some(false)) => els[*i as usize],
+                    _ => return id,
+                },
+                Node::And(a, b) | Node::Or(a, b) => {
+                    let neutral = matches!(self.g.node(id), Node::And(..));
+                    if self.known(*a) == Some(neutral) {
+                        *b
+                    } else if self.known(*b) == Some(neutral) {
+                        *a
+                    } else {
+                        return id;
+                    }
+                }
+                _ => return id,
+            };
+        }
+        id
+    }
+
+    /// The value of the condition of branch `b`, if an enclosing arm decides it.
+    fn known_branch(&self, b: Id) -> Option<bool> {
+        match self.g.node(b) {
+            Node::Branch { cond, .. } => self.known(*cond),
+            _ => None,
+        }
+    }
+
+    /// The nodes the emitted code of `id` reads, each as it stands here (`resolve`): none for
+    /// a condition an enclosing arm decides (written as `true` or `false`), x and the bounds
+    /// for a range tested on the bits (`open_range`), else the node's eager operands.
+    fn reads(&self, id: Id) -> Vec<Id> {
+        let node = self.g.node(id);
+        if !node.is_leaf() && self.known(id).is_some() {
+            return Vec::new();
+        }
+        let operands = match self.open_range(id) {
+            Some((x, lo, hi)) => vec![x, lo, hi],
+            None => node.eager_operands(),
+        };
+        operands.into_iter().map(|o| self.resolve(o)).collect()
+    }
+
+    /// The nodes that the code computing `roots` reads where it runs now, through the arms of
+    /// the branches on the way, each arm with what its branch's condition tells there; not past
+    /// names bound or the nodes of `stop` (which are included where reached). Each node is
+    /// visited once, in the first context that reaches it, and the arms after the code around
+    /// them: a chain of branches, each reading the one before in both arms, stays linear. A
+    /// node that a nested arm reads otherwise than where it was visited is at worst computed
+    /// again in that arm, not left unread.
+    fn reached(&mut self, roots: &[Id], stop: &HashMap<Id, usize>) -> BTreeSet<Id> {
+        let outer = self.facts.clone();
+        let mut seen = BTreeSet::new();
+        let mut pending: VecDeque<(HashMap<Id, bool>, Vec<Id>)> = VecDeque::new();
+        pending.push_back((outer.clone(), roots.to_vec()));
+        while let Some((facts, roots)) = pending.pop_front() {
+            self.facts = facts;
+            let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
+            while let Some(id) = stack.pop() {
+                if self.names.contains_key(&id) || !seen.insert(id) || stop.contains_key(&id) {
+                    continue;
+                }
+                if let Node::Branch {
+                    cond, then, els, ..
+                } = self.g.node(id)
+                {
+                    for (arm, value) in [(then, true), (els, false)] {
+                        let facts = self.facts.clone();
+                        self.learn(*cond, value);
+                        let inside = std::mem::replace(&mut self.facts, facts);
+                        pending.push_back((inside, arm.clone()));
+                    }
+                }
+                stack.extend(self.reads(id));
+            }
+        }
+        self.facts = outer;
+        seen
     }
 
     /// The value of `cond` where the code being emitted runs, if an enclosing arm decides it.
@@ -874,12 +988,12 @@ impl Emitter<'_> {
     /// and not in `region` already.
     fn eager_reach(&self, roots: &[Id], region: &HashMap<Id, usize>) -> BTreeSet<Id> {
         let mut seen = BTreeSet::new();
-        let mut stack: Vec<Id> = roots.to_vec();
+        let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
         while let Some(id) = stack.pop() {
             if self.bound(id) || region.contains_key(&id) || !seen.insert(id) {
                 continue;
             }
-            stack.extend(self.g.node(id).eager_operands());
+            stack.extend(self.reads(id));
         }
         seen
     }
@@ -917,7 +1031,7 @@ impl Emitter<'_> {
     /// What must be computed before `id` in its region: its eager operands, and for a branch
     /// the region's nodes its arms read (`extra`).
     fn scheduled_operands(&self, id: Id, extra: &HashMap<Id, Vec<Id>>) -> Vec<Id> {
-        let mut operands = self.g.node(id).eager_operands();
+        let mut operands = self.reads(id);
         operands.extend(extra.get(&id).into_iter().flatten());
         operands
     }
@@ -952,7 +1066,7 @@ impl Emitter<'_> {
             return;
         }
         done.insert(id);
-        for o in self.g.node(id).eager_operands() {
+        for o in self.reads(id) {
             self.topo(o, in_s, extra, done, out);
         }
         if let Some(deps) = extra.get(&id) {
@@ -972,17 +1086,15 @@ impl Emitter<'_> {
     }
 
     fn literal(&self, r: Rational) -> (TokenStream, u8) {
-        let lit = |s: String| -> TokenStream {
-            let l = syn::LitFloat::new(&s, Span::call_site());
+        let lit = |s: &str| -> TokenStream {
+            let l = syn::LitFloat::new(s, Span::call_site());
             quote! { #l }
         };
-        let neg = r.num() < 0;
-        let a = Rational::new(r.num().abs(), r.den()).unwrap_or(r);
-        let (body, prec) = match a.exact_decimal() {
-            Some(d) => (lit(d), ATOM),
-            None => {
-                let n = lit(format!("{}.0", a.num()));
-                let d = lit(format!("{}.0", a.den()));
+        let (neg, written) = written(r);
+        let (body, prec) = match written {
+            Written::Decimal(d) => (lit(&d), ATOM),
+            Written::Quotient(n, d) => {
+                let (n, d) = (lit(&n), lit(&d));
                 (quote! { #n / #d }, MUL)
             }
         };
@@ -1011,9 +1123,10 @@ impl Emitter<'_> {
     /// two float comparisons take two comparisons and two jumps. Non-negative floats order as
     /// their bits do, and every other x (negative, -0, NaN of either sign) has bits outside the
     /// range: at least 0x8000_0000 (sign set) or above those of ∞. In the loop of a million
-    /// `normalize` calls that is 3-4% (interleaved, BENCHMARKS.md, 34). The margins (lo a
-    /// normal float or 0, hi at most half the largest, two floats apart at least) keep the
-    /// rewrite exact even if a bound were computed one rounding differently from here.
+    /// `normalize` calls that is 3-4% (interleaved, BENCHMARKS.md, 34). The bounds are taken
+    /// at the values the code computes (`Constants`): lo is +0 or positive, hi finite and at
+    /// least two floats above lo (so that hi's bits less lo's, less one, is at least 1, and no
+    /// subtraction of the test wraps).
     fn open_range(&self, id: Id) -> Option<(Id, Id, Id)> {
         let Node::And(a, b) = self.g.node(id) else {
             return None;
@@ -1038,17 +1151,13 @@ impl Emitter<'_> {
         }
         let (lo, hi) = if low1 { (b1, b2) } else { (b2, b1) };
         let (l, h) = (self.constant_value(lo)?, self.constant_value(hi)?);
-        let (largest, least) = match self.scalar {
-            Scalar::F32 => (f32::MAX as f64, f32::MIN_POSITIVE as f64),
-            Scalar::F64 => (f64::MAX, f64::MIN_POSITIVE),
-        };
         let bits = |v: f64| match self.scalar {
             Scalar::F32 => u64::from((v as f32).to_bits()),
             Scalar::F64 => v.to_bits(),
         };
-        let lo_ok = (l == 0.0 && l.is_sign_positive()) || l >= least;
+        let non_negative = |v: f64| v.is_finite() && v.is_sign_positive();
         let apart = bits(h).checked_sub(bits(l)).is_some_and(|d| d >= 2);
-        (lo_ok && h <= largest / 2.0 && apart).then_some((x1, lo, hi))
+        (non_negative(l) && non_negative(h) && apart).then_some((x1, lo, hi))
     }
 
     /// The comparisons an open-range test counts, as `&` of its two comparisons would: its
@@ -1069,23 +1178,25 @@ impl Emitter<'_> {
         inside: bool,
         ops: &mut OpCount,
     ) -> TokenStream {
-        let x = self.render(x, ops);
-        let x = self.wrap(x, ATOM);
-        let lo = self.render(lo, ops);
-        let lo = self.wrap(lo, ATOM);
-        let hi = self.render(hi, ops);
-        let hi = self.wrap(hi, ATOM);
+        // `f32::to_bits(..)`, not `.to_bits()`: a bound written as a literal has no type of
+        // its own.
+        let ty = self.scalar.ident();
+        let x = self.render(x, ops).0;
+        let lo = self.render(lo, ops).0;
+        let hi = self.render(hi, ops).0;
         let op = if inside {
             quote! { < }
         } else {
             quote! { >= }
         };
         quote! {
-            #x.to_bits().wrapping_sub(#lo.to_bits() + 1) #op #hi.to_bits() - #lo.to_bits() - 1
+            #ty::to_bits(#x).wrapping_sub(#ty::to_bits(#lo) + 1)
+                #op #ty::to_bits(#hi) - #ty::to_bits(#lo) - 1
         }
     }
 
     fn render(&mut self, id: Id, ops: &mut OpCount) -> (TokenStream, u8) {
+        let id = self.resolve(id);
         if let Some(name) = self.names.get(&id) {
             return (quote! { #name }, ATOM);
         }
@@ -1129,6 +1240,7 @@ impl Emitter<'_> {
             }
             Node::Not(a) => {
                 ops.cmp += 1;
+                let a = self.resolve(a);
                 if !self.bound(a) {
                     if let Some(range) = self.open_range(a) {
                         ops.cmp += self.comparisons_of_range(a);
@@ -1202,16 +1314,9 @@ impl Emitter<'_> {
             // and a short-circuit is a branch, which splits the code into blocks: the compiler
             // then fuses sin(x) and cos(x) into `sincos` only where both fall in one block, and
             // it cannot turn the branch into a selection of values (measured in slerp).
+            // (An operand an enclosing arm decides to be true in `&`, false in `|`, leaves the
+            // other one: `resolve`.)
             Node::And(a, b) | Node::Or(a, b) => {
-                // An operand an enclosing arm decides to be true in `&`, false in `|`, leaves
-                // the other one.
-                let neutral = matches!(node, Node::And(..));
-                if self.known(a) == Some(neutral) {
-                    return self.render(b, ops);
-                }
-                if self.known(b) == Some(neutral) {
-                    return self.render(a, ops);
-                }
                 ops.cmp += 1;
                 let (prec, op) = if matches!(node, Node::And(..)) {
                     (AND, quote! { & })

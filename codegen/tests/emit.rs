@@ -737,17 +737,21 @@ mod probe;
 fn main() {
     let lo: T = T::EPSILON * T::EPSILON;
     let hi: T = 1.0 / lo;
+    // The bounds of the probes whose bounds the generator might evaluate otherwise than the
+    // code does, as the emitted code computes them.
+    let (tight_lo, tight_hi) = (probe::tight_lo(0.0), probe::tight_hi(0.0));
+    let cancelled_lo = probe::cancelled_lo(0.0);
     // The bounds, their neighbours, every class of float, and random bit patterns.
     let mut xs: Vec<T> = vec![
         0.0, -0.0, T::MIN_POSITIVE, -T::MIN_POSITIVE, T::MIN_POSITIVE / 8.0, 1.0, -1.0,
         T::MAX, -T::MAX, T::INFINITY, -T::INFINITY, T::NAN, -T::NAN,
-        T::from_bits(!0), T::from_bits(!0 >> 1), 0.5, 0.9999, -0.5,
+        T::from_bits(!0), T::from_bits(!0 >> 1), 0.5, 0.9999, -0.5, 2.0, 1e-15, -1e-15,
     ];
-    for b in [lo, hi, -lo, -hi] {
+    for b in [lo, hi, -lo, -hi, tight_lo, tight_hi, cancelled_lo, T::EPSILON, 0.5, 2.0] {
         let bits = b.to_bits();
         for d in 0..4 {
-            xs.push(T::from_bits(bits - d));
-            xs.push(T::from_bits(bits + d));
+            xs.push(T::from_bits(bits.wrapping_sub(d)));
+            xs.push(T::from_bits(bits.wrapping_add(d)));
         }
     }
     let mut r: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -763,6 +767,10 @@ fn main() {
             ("in_range_probe", probe::in_range_probe(x), inside),
             ("out_of_range_probe", probe::out_of_range_probe(x), !inside),
             ("signed_range_probe", probe::signed_range_probe(x), x > -1.0 && x < 1.0),
+            ("negative_top_probe", probe::negative_top_probe(x), lo < x && x < -T::EPSILON),
+            ("literal_range_probe", probe::literal_range_probe(x), x > 0.5 && x < 2.0),
+            ("tight_range_probe", probe::tight_range_probe(x), x > tight_lo && x < tight_hi),
+            ("cancelled_probe", probe::cancelled_probe(x), x > cancelled_lo && x < hi),
         ];
         for (name, got, want) in probes {
             assert_eq!(got, if want { 1.0 } else { 0.0 }, "{name}({x:e}), bits {:#x}", x.to_bits());
@@ -792,6 +800,48 @@ pub fn out_of_range_probe(x: Scalar) -> Scalar {
 pub fn signed_range_probe(x: Scalar) -> Scalar {
     if x > -1 && x < 1 { 1 } else { 0 }
 }
+
+/// An upper bound below zero: always 0.
+#[row(2)]
+pub fn negative_top_probe(x: Scalar) -> Scalar {
+    if x > eps() * eps() && x < -eps() { 1 } else { 0 }
+}
+
+/// Bounds written as literals, whose type only the comparison with x gives.
+#[row(2)]
+pub fn literal_range_probe(x: Scalar) -> Scalar {
+    if x > 0.5 && x < 2 { 1 } else { 0 }
+}
+
+/// 1 + 2^-24 + 2^-60, which rounds to 1 + 2^-23 in f32, but to 1 through f64.
+#[row(2)]
+pub fn tight_lo(x: Scalar) -> Scalar {
+    1152921573326323713 / 1152921504606846976
+}
+
+/// 1 + 3 2^-24 - 2^-60, which rounds to 1 + 2^-23 in f32, but to 1 + 2^-22 through f64.
+#[row(2)]
+pub fn tight_hi(x: Scalar) -> Scalar {
+    1152921710765277183 / 1152921504606846976
+}
+
+/// Between those two: no f32 at all, two floats apart through f64.
+#[row(2)]
+pub fn tight_range_probe(x: Scalar) -> Scalar {
+    if x > 1152921573326323713 / 1152921504606846976 && x < 1152921710765277183 / 1152921504606846976 { 1 } else { 0 }
+}
+
+/// ε less a quotient near it, which cancels: 0 through f64, below 0 in f32.
+#[row(2)]
+pub fn cancelled_lo(x: Scalar) -> Scalar {
+    eps() - 1152921573326323713 / 9671406556917033397649408
+}
+
+/// Above that lower bound and below 1/ε²: negative x inside in f32.
+#[row(2)]
+pub fn cancelled_probe(x: Scalar) -> Scalar {
+    if x > eps() - 1152921573326323713 / 9671406556917033397649408 && x < 1 / (eps() * eps()) { 1 } else { 0 }
+}
 ";
     for scalar in ["f32", "f64"] {
         let dir = scratch(&format!("range_{scalar}"));
@@ -800,7 +850,8 @@ pub fn signed_range_probe(x: Scalar) -> Scalar {
             &dir,
             scalar,
             &spec,
-            "in_range_probe,out_of_range_probe,signed_range_probe",
+            "in_range_probe,out_of_range_probe,signed_range_probe,negative_top_probe,\
+             literal_range_probe,tight_lo,tight_hi,tight_range_probe,cancelled_lo,cancelled_probe",
         );
         for (function, on_bits) in [
             ("in_range_probe", true),
@@ -809,7 +860,7 @@ pub fn signed_range_probe(x: Scalar) -> Scalar {
         ] {
             let body = function_body(&src, function);
             assert_eq!(
-                body.contains(".to_bits()"),
+                body.contains("::to_bits("),
                 on_bits,
                 "{scalar} {function}, tested on the bits: {on_bits}?\n{body}"
             );
@@ -860,16 +911,88 @@ fn main() {
 }
 
 #[test]
+fn every_value_bound_is_read() {
+    // Values bound for a use that the emitted code does not make: the comparisons of a range
+    // tested on the bits, and the operands of an arm that an enclosing arm rules out. An
+    // unread binding fails the build of the generated code under `-D warnings`.
+    let probe = "
+/// An arm that tests one side of its range again.
+#[row(2)]
+pub fn range_again_probe(x: Scalar) -> Scalar {
+    if x > eps() && x < 1 / eps() {
+        if x > eps() { 2 * x } else { 3 * x }
+    } else {
+        x
+    }
+}
+
+/// Two ranges sharing their lower comparison.
+#[row(2)]
+pub fn two_ranges_probe(x: Scalar) -> Scalar {
+    (if x > eps() && x < 1 / eps() { 1 } else { 0 }) + (if x > eps() && x < 2 / eps() { 1 } else { 0 })
+}
+
+/// A value that only the ruled-out arm of a decided branch reads.
+#[row(2)]
+pub fn ruled_out_probe(x: Scalar, y: Scalar) -> Scalar {
+    if x > 1 {
+        if x > 1 || y * y > 2 { x } else { y * y }
+    } else {
+        5
+    }
+}
+";
+    for scalar in ["f32", "f64"] {
+        let dir = scratch(&format!("bound_read_{scalar}"));
+        let spec = spec_with(&dir, "probe.qspec", probe);
+        emit_probes(
+            &dir,
+            scalar,
+            &spec,
+            "range_again_probe,two_ranges_probe,ruled_out_probe",
+        );
+        let main = format!(
+            r#"
+type T = {scalar};
+#[path = "probe.rs"]
+mod probe;
+
+fn main() {{
+    let e = T::EPSILON;
+    for x in [-1.0, 0.0, e, e * 1.5, 1.0, 3.0, 1.5 / e, 3.0 / e, T::INFINITY, T::NAN] {{
+        let inside = x > e && x < 1.0 / e;
+        let want = if inside {{ 2.0 * x }} else {{ x }};
+        assert_eq!(probe::range_again_probe(x).to_bits(), want.to_bits(), "{{x}}");
+        let want = T::from(u8::from(inside)) + T::from(u8::from(x > e && x < 2.0 / e));
+        assert_eq!(probe::two_ranges_probe(x), want, "{{x}}");
+        for y in [0.0, 2.0] {{
+            let want = if x > 1.0 {{ x }} else {{ 5.0 }};
+            assert_eq!(probe::ruled_out_probe(x, y).to_bits(), want.to_bits(), "{{x}} {{y}}");
+        }}
+    }}
+    println!("ok");
+}}
+"#
+        );
+        assert_eq!(
+            build_and_run(&dir, &main, &format!("bound values {scalar}")).trim(),
+            "ok"
+        );
+    }
+}
+
+#[test]
 fn a_deep_chain_of_shared_values_is_emitted_promptly() {
     // Each binding uses the one before twice: 40 nodes, 2^40 paths. The generator's passes over
     // the graph visit each node once (a recursion through both operands took 5 s at 16 deep and
     // did not end at 20).
-    let chain = |init: &str, step: &str| -> String {
-        let mut s = format!("    let k0 = {init};\n");
+    // `name`0 = init, then `name`i = step with k standing for `name`(i - 1).
+    let chain = |name: &str, init: &str, step: &str| -> String {
+        let mut s = format!("    let {name}0 = {init};\n");
         for i in 1..=40 {
             s += &format!(
-                "    let k{i} = {};\n",
-                step.replace('k', &format!("k{}", i - 1))
+                "    let {name}{i} = {};\n",
+                step.replace('k', &format!("{name}{}", i - 1))
             );
         }
         s
@@ -880,14 +1003,22 @@ fn a_deep_chain_of_shared_values_is_emitted_promptly() {
 #[row(2)]
 pub fn deep_probe(x: Scalar) -> Scalar {{
 {}{}    let c0 = x > 0;
-{}    if c40 && x < 1 / (eps() * eps()) {{ x * k40 }} else {{ x }}
+{}    if c40 && x < 1 / (eps() * eps()) {{ x * k40 + y40 }} else {{ x }}
+}}
+
+/// Deep chains of branches: on the value before, and reading it in both arms only.
+#[row(2)]
+pub fn deep_branches_probe(x: Scalar) -> Scalar {{
+{}{}    a40 + b40
 }}
 ",
-        chain("eps()", "k * k + k"),
-        chain("x", "k * k + k").replace("let k", "let y"),
+        chain("k", "eps()", "k * k + k"),
+        chain("y", "x", "k * k + k"),
         (1..=40)
             .map(|i| format!("    let c{i} = c{} && c{};\n", i - 1, i - 1))
             .collect::<String>(),
+        chain("a", "x", "if k > 1 { sqrt(k) + k } else { k * k + k }"),
+        chain("b", "x", "if x > 1 { k * k } else { k + 1 }"),
     );
     let dir = scratch("deep_chain");
     let spec = spec_with(&dir, "deep.qspec", &probe);
@@ -895,7 +1026,7 @@ pub fn deep_probe(x: Scalar) -> Scalar {{
     let mut child = gen()
         .args(["emit", "--layout", "sv", "--scalar", "f64", "--spec"])
         .arg(&spec)
-        .args(["--functions", "deep_probe", "--out"])
+        .args(["--functions", "deep_probe,deep_branches_probe", "--out"])
         .arg(&out)
         .spawn()
         .expect("run quatspec-gen");
@@ -906,7 +1037,7 @@ pub fn deep_probe(x: Scalar) -> Scalar {{
         }
         if start.elapsed() > std::time::Duration::from_secs(60) {
             let _ = child.kill();
-            panic!("quatspec-gen emit took over 60 s on a chain of 40 shared bindings");
+            panic!("quatspec-gen emit took over 60 s on chains of 40 shared bindings");
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     };
