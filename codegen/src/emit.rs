@@ -5,6 +5,7 @@
 //! arms needs are computed inside that arm, so untaken work is not done; a function whose
 //! result is a branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
+use std::collections::hash_map::Entry;
 use std::collections::{BTreeSet, HashMap, VecDeque};
 use std::fmt;
 
@@ -267,17 +268,13 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         negated_comparison: false,
         facts: HashMap::new(),
         constants: Constants::of(g, scalar),
+        inputs_read: BTreeSet::new(),
     };
     // Every component named first; once the body is emitted, those it reads are bound.
     em.destructure(params, layout, &|_| true);
     let (body, exprs, ops) = em.region(outputs);
-    let mut read: BTreeSet<String> = BTreeSet::new();
-    for ts in body.iter().map(|s| &s.tokens).chain(&exprs) {
-        collect_idents(ts, &mut |i| {
-            read.insert(i.to_string());
-        });
-    }
-    let head = em.destructure(params, layout, &|name| read.contains(name));
+    let read = std::mem::take(&mut em.inputs_read);
+    let head = em.destructure(params, layout, &|component| read.contains(&component));
     let single = (exprs.len() == 1).then(|| {
         let (s, v) = tail(body.clone(), &exprs, Shape::Tuple);
         (head.iter().cloned().chain(s).collect(), v)
@@ -313,6 +310,8 @@ struct Emitter<'g> {
     /// `else` arm, with what follows from them: `known`).
     facts: HashMap<Id, bool>,
     constants: Constants,
+    /// The components of parameters (parameter, storage index) the code emitted so far reads.
+    inputs_read: BTreeSet<(u16, u16)>,
 }
 
 /// How the generated code writes a rational constant: whether it is negative (then written
@@ -430,13 +429,14 @@ fn ident(s: &str) -> Ident {
 }
 
 impl Emitter<'_> {
-    /// `let [q_s, q_x, ..] = q;` for each parameter, naming the components whose names `read`
-    /// accepts (`_` for the others), and recording their names for the code that reads them.
+    /// `let [q_s, q_x, ..] = q;` for each parameter, naming the components that `read` accepts
+    /// (as parameter and storage index; `_` for the others), and recording their names for the
+    /// code that reads them.
     fn destructure(
         &mut self,
         params: &[Param],
         layout: Layout,
-        read: &dyn Fn(&str) -> bool,
+        read: &dyn Fn((u16, u16)) -> bool,
     ) -> Vec<TokenStream> {
         let mut stmts = Vec::new();
         for (pi, p) in params.iter().enumerate() {
@@ -459,12 +459,7 @@ impl Emitter<'_> {
                 Type::Mat4 => 16,
                 _ => p.ty.components(),
             };
-            let used: BTreeSet<usize> = (0..count)
-                .filter(|&i| match p.ty {
-                    Type::Scalar | Type::Bool => read(&p.name),
-                    _ => read(&name_at(i)),
-                })
-                .collect();
+            let used: BTreeSet<usize> = (0..count).filter(|&i| read((pi16, i as u16))).collect();
             let any = !used.is_empty();
             match p.ty {
                 Type::Scalar | Type::Bool => {
@@ -553,10 +548,24 @@ impl Emitter<'_> {
             {
                 let a = self.in_arm(cond, true, |em| em.eager_reach(&then, &in_s));
                 let b = self.in_arm(cond, false, |em| em.eager_reach(&els, &in_s));
-                for c in a.intersection(&b) {
-                    if !in_s.contains_key(c) {
-                        in_s.insert(*c, order_seen.len());
-                        order_seen.push(*c);
+                // With what they read here: the arms may read less of them (what their
+                // conditions decide), and a hoisted node is computed where they are not known.
+                let mut read: Vec<Id> = Vec::new();
+                for &c in a.intersection(&b) {
+                    if let Entry::Vacant(e) = in_s.entry(c) {
+                        e.insert(order_seen.len());
+                        order_seen.push(c);
+                        read.extend(self.reads(c));
+                    }
+                }
+                while let Some(c) = read.pop() {
+                    if self.bound(c) {
+                        continue;
+                    }
+                    if let Entry::Vacant(e) = in_s.entry(c) {
+                        e.insert(order_seen.len());
+                        order_seen.push(c);
+                        read.extend(self.reads(c));
                     }
                 }
             }
@@ -660,7 +669,10 @@ impl Emitter<'_> {
                     let saved = self.names.clone();
                     let facts = self.facts.clone();
                     self.learn(cond, true);
+                    let before = std::mem::take(&mut self.inputs_read);
                     let (ts, te, to) = self.region(&then);
+                    let then_inputs = std::mem::replace(&mut self.inputs_read, before);
+                    self.inputs_read.extend(then_inputs.iter().copied());
                     self.facts = facts.clone();
                     self.names = saved.clone();
                     self.learn(cond, false);
@@ -699,7 +711,8 @@ impl Emitter<'_> {
                     };
                     let then_arm = if cold {
                         let (s, v) = tail(ts, &te, Shape::Tuple);
-                        let (item, call) = self.outline(&then, quote! { #(#s)* #v }, &saved);
+                        let body = quote! { #(#s)* #v };
+                        let (item, call) = self.outline(&then, body, &saved, &then_inputs);
                         stmts.push(Stmt {
                             tokens: item,
                             names: Vec::new(),
@@ -905,12 +918,14 @@ impl Emitter<'_> {
     /// inlined, and its call: the compiler then keeps the arm out of the hot path, and a loop
     /// over the enclosing function is not vectorized with both arms computed for every element
     /// (which cost normalize's 1,000,000-element loop twice the time of the plain calls). Its
-    /// parameters are the names bound before the branch that the arm reads, in name order.
+    /// parameters are the names bound before the branch that the arm reads and the components
+    /// of parameters it reads (`inputs`), in name order.
     fn outline(
         &mut self,
         outputs: &[Id],
         body: TokenStream,
         outer: &HashMap<Id, Ident>,
+        inputs: &BTreeSet<(u16, u16)>,
     ) -> (TokenStream, TokenStream) {
         let float = self.scalar.ident();
         let mut known: HashMap<String, TokenStream> = HashMap::new();
@@ -922,9 +937,8 @@ impl Emitter<'_> {
             };
             known.insert(name.to_string(), ty);
         }
-        for name in self.inputs.values() {
-            known.insert(name.to_string(), quote! { #float });
-        }
+        // The names bound before are the generator's own (`t0`, ..), which no spec name takes,
+        // so that an identifier of the body with such a name is a read of it.
         let mut used: BTreeSet<String> = BTreeSet::new();
         collect_idents(&body, &mut |i| {
             let n = i.to_string();
@@ -932,6 +946,12 @@ impl Emitter<'_> {
                 used.insert(n);
             }
         });
+        for component in inputs {
+            if let Some(name) = self.inputs.get(component) {
+                used.insert(name.to_string());
+                known.insert(name.to_string(), quote! { #float });
+            }
+        }
         let params: Vec<TokenStream> = used
             .iter()
             .map(|n| {
@@ -1229,7 +1249,10 @@ impl Emitter<'_> {
             }
             Node::BoolConst(b) => (quote! { #b }, ATOM),
             Node::Input { param, index } => match self.inputs.get(&(param, index)) {
-                Some(n) => (quote! { #n }, ATOM),
+                Some(n) => {
+                    self.inputs_read.insert((param, index));
+                    (quote! { #n }, ATOM)
+                }
                 None => (quote! { #ty::NAN }, ATOM),
             },
             Node::Neg(a) => {

@@ -941,6 +941,20 @@ pub fn ruled_out_probe(x: Scalar, y: Scalar) -> Scalar {
         5
     }
 }
+
+/// A value both arms compute, computed before the branch, where x > 1 is not known: it reads
+/// the branch p there, which each arm alone would have decided.
+#[row(2)]
+pub fn hoisted_probe(x: Scalar) -> Scalar {
+    let p = if x > 1 { x + 1 } else { x + 2 };
+    if x > 1 { p * p } else { p * p + 1 }
+}
+
+/// Unread parameters named as the generated code names things of its own.
+#[row(2)]
+pub fn names_probe(sqrt: Scalar, to_bits: Scalar, wrapping_sub: Scalar, y: Scalar) -> Scalar {
+    if unlikely(y > 0.5 && y < 2) { sqrt(y) } else { 0 }
+}
 ";
     for scalar in ["f32", "f64"] {
         let dir = scratch(&format!("bound_read_{scalar}"));
@@ -949,7 +963,7 @@ pub fn ruled_out_probe(x: Scalar, y: Scalar) -> Scalar {
             &dir,
             scalar,
             &spec,
-            "range_again_probe,two_ranges_probe,ruled_out_probe",
+            "range_again_probe,two_ranges_probe,ruled_out_probe,hoisted_probe,names_probe",
         );
         let main = format!(
             r#"
@@ -969,6 +983,11 @@ fn main() {{
             let want = if x > 1.0 {{ x }} else {{ 5.0 }};
             assert_eq!(probe::ruled_out_probe(x, y).to_bits(), want.to_bits(), "{{x}} {{y}}");
         }}
+        let p = if x > 1.0 {{ x + 1.0 }} else {{ x + 2.0 }};
+        let want = if x > 1.0 {{ p * p }} else {{ p * p + 1.0 }};
+        assert_eq!(probe::hoisted_probe(x).to_bits(), want.to_bits(), "{{x}}");
+        let want = if x > 0.5 && x < 2.0 {{ x.sqrt() }} else {{ 0.0 }};
+        assert_eq!(probe::names_probe(7.0, 7.0, 7.0, x).to_bits(), want.to_bits(), "{{x}}");
     }}
     println!("ok");
 }}
@@ -1011,6 +1030,14 @@ pub fn deep_probe(x: Scalar) -> Scalar {{
 pub fn deep_branches_probe(x: Scalar) -> Scalar {{
 {}{}    a40 + b40
 }}
+
+/// A condition on a deep chain, which both arms of a branch read and the branch hoists.
+#[row(2)]
+pub fn deep_hoisted_probe(x: Scalar, y: Scalar) -> Scalar {{
+{}    let d = !(x > 1 && z40 > 2);
+    let w = if x > 1 {{ d || y < 0 }} else {{ d }};
+    if w {{ 1 }} else {{ 0 }}
+}}
 ",
         chain("k", "eps()", "k * k + k"),
         chain("y", "x", "k * k + k"),
@@ -1019,6 +1046,7 @@ pub fn deep_branches_probe(x: Scalar) -> Scalar {{
             .collect::<String>(),
         chain("a", "x", "if k > 1 { sqrt(k) + k } else { k * k + k }"),
         chain("b", "x", "if x > 1 { k * k } else { k + 1 }"),
+        chain("z", "y", "k * k + k"),
     );
     let dir = scratch("deep_chain");
     let spec = spec_with(&dir, "deep.qspec", &probe);
@@ -1026,7 +1054,11 @@ pub fn deep_branches_probe(x: Scalar) -> Scalar {{
     let mut child = gen()
         .args(["emit", "--layout", "sv", "--scalar", "f64", "--spec"])
         .arg(&spec)
-        .args(["--functions", "deep_probe,deep_branches_probe", "--out"])
+        .args([
+            "--functions",
+            "deep_probe,deep_branches_probe,deep_hoisted_probe",
+            "--out",
+        ])
         .arg(&out)
         .spawn()
         .expect("run quatspec-gen");

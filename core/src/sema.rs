@@ -337,8 +337,13 @@ pub fn component_names(name: &str, ty: Type) -> Vec<String> {
     suffixes.iter().map(|s| format!("{name}_{s}")).collect()
 }
 
+/// A name the generated code gives values (`t0`, `t1`, ..) or out-of-line arms (`cold0`, ..) of
+/// its own.
 fn is_temp_name(s: &str) -> bool {
-    s.len() > 1 && s.starts_with('t') && s[1..].chars().all(|c| c.is_ascii_digit())
+    ["t", "cold"].iter().any(|p| {
+        s.strip_prefix(p)
+            .is_some_and(|n| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()))
+    })
 }
 
 fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
