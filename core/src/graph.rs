@@ -497,6 +497,23 @@ impl Graph {
 mod tests {
     use super::*;
 
+    #[test]
+    fn comparisons_of_constants_fold_by_value() {
+        let mut g = Graph::default();
+        let one = g.constant(Rational::ONE);
+        let half = g.constant(Rational::new(1, 2).unwrap());
+        let minus_third = g.constant(Rational::new(-1, 3).unwrap());
+        for (op, a, b, want) in [
+            (CmpOp::Le, one, half, false),
+            (CmpOp::Gt, one, half, true),
+            (CmpOp::Lt, minus_third, half, true),
+            (CmpOp::Ge, minus_third, one, false),
+        ] {
+            let c = g.cmp(op, a, b);
+            assert_eq!(g.as_bool(c), Some(want), "{op:?}");
+        }
+    }
+
     /// `Some(x)` for a node `c·x` with c the constant `r`.
     fn scaled(g: &Graph, id: Id, r: Rational) -> Option<Id> {
         match g.node(id) {

@@ -2,11 +2,43 @@
 
 use std::fmt;
 
-/// A reduced fraction `num / den` with `den > 0`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// A reduced fraction `num / den` with `den > 0`. Ordered by value (as the spec's comparisons
+/// of constants are folded).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Rational {
     num: i128,
     den: i128,
+}
+
+impl Ord for Rational {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        cmp_fractions(self.num, self.den, other.num, other.den)
+    }
+}
+
+impl PartialOrd for Rational {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// a/b against c/d for b, d > 0, without products that could overflow: the integer parts
+/// first, then the fractional parts through their reciprocals (Euclid's algorithm, so that
+/// the numbers only shrink).
+fn cmp_fractions(a: i128, b: i128, c: i128, d: i128) -> std::cmp::Ordering {
+    use std::cmp::Ordering;
+    let (p, q) = (a.div_euclid(b), c.div_euclid(d));
+    if p != q {
+        return p.cmp(&q);
+    }
+    let (r, s) = (a.rem_euclid(b), c.rem_euclid(d));
+    match (r == 0, s == 0) {
+        (true, true) => Ordering::Equal,
+        (true, false) => Ordering::Less,
+        (false, true) => Ordering::Greater,
+        // r/b < s/d exactly where b/r > d/s.
+        (false, false) => cmp_fractions(d, s, b, r),
+    }
 }
 
 fn gcd(mut a: i128, mut b: i128) -> i128 {
@@ -188,6 +220,25 @@ mod tests {
         assert_eq!(Rational::parse_decimal("12"), Rational::new(12, 1));
         assert_eq!(Rational::parse_decimal("1_000"), Rational::new(1000, 1));
         assert_eq!(Rational::parse_decimal("x"), None);
+    }
+
+    #[test]
+    fn orders_by_value() {
+        let r = |n, d| Rational::new(n, d).unwrap();
+        // Lexicographic order of (num, den) would put 1 below 1/2 and 1/3 below 1/2.
+        assert!(r(1, 1) > r(1, 2));
+        assert!(r(1, 3) < r(1, 2));
+        assert!(r(-1, 2) < r(1, 3));
+        assert!(r(-1, 2) < r(-1, 3));
+        assert!(r(-7, 3) < r(-2, 1));
+        assert_eq!(r(6, 4).cmp(&r(3, 2)), std::cmp::Ordering::Equal);
+        // Where the cross products overflow i128.
+        let big = i128::MAX / 3;
+        // 1 + 1/(big - 1) against 1 + 1/(big - 2).
+        assert!(r(big, big - 1) < r(big - 1, big - 2));
+        assert!(r(i128::MAX, 2) > r(i128::MAX - 2, 2));
+        assert!(r(1, i128::MAX) < r(1, i128::MAX - 1));
+        assert!(r(-1, i128::MAX) > r(-1, i128::MAX - 1));
     }
 
     #[test]
