@@ -6,7 +6,7 @@
 //! result is a branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
 use std::collections::hash_map::Entry;
-use std::collections::{BTreeSet, HashMap, VecDeque};
+use std::collections::{BTreeSet, HashMap};
 use std::fmt;
 
 use proc_macro2::{Ident, Span, TokenStream};
@@ -515,16 +515,21 @@ impl Emitter<'_> {
         self.names.contains_key(&id) || self.g.node(id).is_leaf()
     }
 
-    /// Emits the computation of `roots` given what is bound so far.
-    fn region(&mut self, roots: &[Id]) -> (Vec<Stmt>, Vec<TokenStream>, OpCount) {
-        // The nodes this region computes: reachable from the roots without entering branch arms.
+    /// The nodes a region computing `roots` computes where the code runs now, in the order
+    /// found: those the code reads, without entering branch arms, not past names bound or the
+    /// nodes of the enclosing regions (`outer`), and the nodes that both arms of one of its
+    /// branches compute.
+    fn region_nodes(
+        &mut self,
+        roots: &[Id],
+        outer: &[&HashMap<Id, usize>],
+    ) -> (HashMap<Id, usize>, Vec<Id>) {
+        let is_outer = |id: &Id| outer.iter().any(|m| m.contains_key(id));
         let mut in_s: HashMap<Id, usize> = HashMap::new();
         let mut order_seen: Vec<Id> = Vec::new();
-        let roots: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
-        let roots = &roots[..];
-        let mut stack: Vec<Id> = roots.iter().rev().copied().collect();
+        let mut stack: Vec<Id> = roots.iter().rev().map(|&r| self.resolve(r)).collect();
         while let Some(id) = stack.pop() {
-            if self.bound(id) || in_s.contains_key(&id) {
+            if self.bound(id) || in_s.contains_key(&id) || is_outer(&id) {
                 continue;
             }
             in_s.insert(id, order_seen.len());
@@ -546,8 +551,8 @@ impl Emitter<'_> {
                 cond, then, els, ..
             } = self.g.node(id).clone()
             {
-                let a = self.in_arm(cond, true, |em| em.eager_reach(&then, &in_s));
-                let b = self.in_arm(cond, false, |em| em.eager_reach(&els, &in_s));
+                let a = self.in_arm(cond, true, |em| em.eager_reach(&then, &in_s, outer));
+                let b = self.in_arm(cond, false, |em| em.eager_reach(&els, &in_s, outer));
                 // With what they read here: the arms may read less of them (what their
                 // conditions decide), and a hoisted node is computed where they are not known.
                 let mut read: Vec<Id> = Vec::new();
@@ -559,7 +564,7 @@ impl Emitter<'_> {
                     }
                 }
                 while let Some(c) = read.pop() {
-                    if self.bound(c) {
+                    if self.bound(c) || is_outer(&c) {
                         continue;
                     }
                     if let Entry::Vacant(e) = in_s.entry(c) {
@@ -570,6 +575,14 @@ impl Emitter<'_> {
                 }
             }
         }
+        (in_s, order_seen)
+    }
+
+    /// Emits the computation of `roots` given what is bound so far.
+    fn region(&mut self, roots: &[Id]) -> (Vec<Stmt>, Vec<TokenStream>, OpCount) {
+        let roots: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
+        let roots = &roots[..];
+        let (mut in_s, mut order_seen) = self.region_nodes(roots, &[]);
         // The outputs of a branch this region computes are bound by its `let (..)` pattern, so
         // arms further on read them from there instead of computing the branch again.
         let mut arm_reads: Vec<(Id, BTreeSet<Id>)> = Vec::new();
@@ -578,8 +591,8 @@ impl Emitter<'_> {
                 cond, then, els, ..
             } = self.g.node(id).clone()
             {
-                let mut reads = self.in_arm(cond, true, |em| em.reached(&then, &in_s));
-                reads.extend(self.in_arm(cond, false, |em| em.reached(&els, &in_s)));
+                let mut reads = self.in_arm(cond, true, |em| em.reached(&then, &[&in_s]));
+                reads.extend(self.in_arm(cond, false, |em| em.reached(&els, &[&in_s])));
                 arm_reads.push((id, reads));
             }
         }
@@ -843,41 +856,34 @@ impl Emitter<'_> {
         operands.into_iter().map(|o| self.resolve(o)).collect()
     }
 
-    /// The nodes that the code computing `roots` reads where it runs now, through the arms of
-    /// the branches on the way, each arm with what its branch's condition tells there; not past
-    /// names bound or the nodes of `stop` (which are included where reached). Each node is
-    /// visited once, in the first context that reaches it, and the arms after the code around
-    /// them: a chain of branches, each reading the one before in both arms, stays linear. A
-    /// node that a nested arm reads otherwise than where it was visited is at worst computed
-    /// again in that arm, not left unread.
-    fn reached(&mut self, roots: &[Id], stop: &HashMap<Id, usize>) -> BTreeSet<Id> {
-        let outer = self.facts.clone();
-        let mut seen = BTreeSet::new();
-        let mut pending: VecDeque<(HashMap<Id, bool>, Vec<Id>)> = VecDeque::new();
-        pending.push_back((outer.clone(), roots.to_vec()));
-        while let Some((facts, roots)) = pending.pop_front() {
-            self.facts = facts;
-            let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
-            while let Some(id) = stack.pop() {
-                if self.names.contains_key(&id) || !seen.insert(id) || stop.contains_key(&id) {
-                    continue;
-                }
-                if let Node::Branch {
-                    cond, then, els, ..
-                } = self.g.node(id)
-                {
-                    for (arm, value) in [(then, true), (els, false)] {
-                        let facts = self.facts.clone();
-                        self.learn(*cond, value);
-                        let inside = std::mem::replace(&mut self.facts, facts);
-                        pending.push_back((inside, arm.clone()));
-                    }
-                }
-                stack.extend(self.reads(id));
+    /// The nodes that the code computing `roots` reads where it runs now, as it will be
+    /// emitted: the region's nodes (`region_nodes`), the nodes of the enclosing regions
+    /// (`outer`) that they read, and the same for the arms of its branches, each arm with what
+    /// its branch's condition tells there and inside the region, whose nodes it then reads.
+    fn reached(&mut self, roots: &[Id], outer: &[&HashMap<Id, usize>]) -> BTreeSet<Id> {
+        let (nodes, order) = self.region_nodes(roots, outer);
+        let is_outer = |id: &Id| outer.iter().any(|m| m.contains_key(id));
+        let mut out: BTreeSet<Id> = roots
+            .iter()
+            .map(|&r| self.resolve(r))
+            .filter(|r| is_outer(r))
+            .collect();
+        for &id in &order {
+            out.insert(id);
+            out.extend(self.reads(id).into_iter().filter(|o| is_outer(o)));
+        }
+        let mut inner = outer.to_vec();
+        inner.push(&nodes);
+        for &id in &order {
+            if let Node::Branch {
+                cond, then, els, ..
+            } = self.g.node(id).clone()
+            {
+                out.extend(self.in_arm(cond, true, |em| em.reached(&then, &inner)));
+                out.extend(self.in_arm(cond, false, |em| em.reached(&els, &inner)));
             }
         }
-        self.facts = outer;
-        seen
+        out
     }
 
     /// The value of `cond` where the code being emitted runs, if an enclosing arm decides it.
@@ -1006,11 +1012,20 @@ impl Emitter<'_> {
 
     /// The nodes computed whenever `roots` are: reachable through eager operands, not bound
     /// and not in `region` already.
-    fn eager_reach(&self, roots: &[Id], region: &HashMap<Id, usize>) -> BTreeSet<Id> {
+    fn eager_reach(
+        &self,
+        roots: &[Id],
+        region: &HashMap<Id, usize>,
+        outer: &[&HashMap<Id, usize>],
+    ) -> BTreeSet<Id> {
         let mut seen = BTreeSet::new();
         let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
         while let Some(id) = stack.pop() {
-            if self.bound(id) || region.contains_key(&id) || !seen.insert(id) {
+            if self.bound(id)
+                || region.contains_key(&id)
+                || outer.iter().any(|m| m.contains_key(&id))
+                || !seen.insert(id)
+            {
                 continue;
             }
             stack.extend(self.reads(id));

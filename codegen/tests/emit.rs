@@ -1001,6 +1001,33 @@ fn main() {{
 }
 
 #[test]
+fn a_branch_computed_before_an_arm_is_read_there_not_computed_again() {
+    // The arm of z > 3 reads p2 through b3 only where k && y > 1 is false, which an arm nested
+    // in it decides: the walk that finds what the arms read has to see both of that arm's
+    // paths, or the first branch is emitted again inside it.
+    let probe = "
+/// A value of an earlier branch that an arm reads on one of its nested paths only.
+#[row(2)]
+pub fn reread_probe(x: Scalar, y: Scalar, z: Scalar) -> Scalar {
+    let w0 = if z > 1 { [x * x, x + y, 0] } else { [y * y, y - x, 0] };
+    let p = w0.x;
+    let p2 = w0.y;
+    let k = x > 2;
+    let b3 = if k { x + 1 } else { p2 * 3 };
+    let n = y * b3;
+    let r = if z > 3 { if k && y > 1 { n + 1 } else { n * 2 } } else { p };
+    r + p
+}
+";
+    let dir = scratch("reread");
+    let spec = spec_with(&dir, "reread.qspec", probe);
+    let src = emit_probes(&dir, "f64", &spec, "reread_probe");
+    let body = function_body(&src, "reread_probe");
+    assert_eq!(body.matches("if z > 1.0").count(), 1, "{body}");
+    compile(&dir, "probe.rs", "lib");
+}
+
+#[test]
 fn a_deep_chain_of_shared_values_is_emitted_promptly() {
     // Each binding uses the one before twice: 40 nodes, 2^40 paths. The generator's passes over
     // the graph visit each node once (a recursion through both operands took 5 s at 16 deep and
