@@ -6,13 +6,14 @@
 //! result is a branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
 use std::collections::hash_map::Entry;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
 use std::fmt;
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 
 use quatspec_core::graph::{Graph, Id, Node};
+use quatspec_core::hash::FastMap;
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{CmpOp, Func, Param, Type, TypeConst};
 use quatspec_core::rational::Rational;
@@ -260,13 +261,13 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
     let mut em = Emitter {
         g,
         scalar,
-        names: HashMap::new(),
-        inputs: HashMap::new(),
+        names: FastMap::default(),
+        inputs: FastMap::default(),
         counter: 0,
         cold_count: 0,
         funcs: BTreeSet::new(),
         negated_comparison: false,
-        facts: HashMap::new(),
+        facts: FastMap::default(),
         constants: Constants::of(g, scalar),
         inputs_read: BTreeSet::new(),
     };
@@ -299,8 +300,8 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
 struct Emitter<'g> {
     g: &'g Graph,
     scalar: Scalar,
-    names: HashMap<Id, Ident>,
-    inputs: HashMap<(u16, u16), Ident>,
+    names: FastMap<Id, Ident>,
+    inputs: FastMap<(u16, u16), Ident>,
     counter: usize,
     /// Cold arms emitted as functions so far (their names: `cold0`, `cold1`, ..).
     cold_count: usize,
@@ -308,7 +309,7 @@ struct Emitter<'g> {
     negated_comparison: bool,
     /// The conditions known inside the arm being emitted (true in a `then` arm, false in an
     /// `else` arm, with what follows from them: `known`).
-    facts: HashMap<Id, bool>,
+    facts: FastMap<Id, bool>,
     constants: Constants,
     /// The components of parameters (parameter, storage index) the code emitted so far reads.
     inputs_read: BTreeSet<(u16, u16)>,
@@ -522,10 +523,10 @@ impl Emitter<'_> {
     fn region_nodes(
         &mut self,
         roots: &[Id],
-        outer: &[&HashMap<Id, usize>],
-    ) -> (HashMap<Id, usize>, Vec<Id>) {
+        outer: &[&FastMap<Id, usize>],
+    ) -> (FastMap<Id, usize>, Vec<Id>) {
         let is_outer = |id: &Id| outer.iter().any(|m| m.contains_key(id));
-        let mut in_s: HashMap<Id, usize> = HashMap::new();
+        let mut in_s: FastMap<Id, usize> = FastMap::default();
         let mut order_seen: Vec<Id> = Vec::new();
         let mut stack: Vec<Id> = roots.iter().rev().map(|&r| self.resolve(r)).collect();
         while let Some(id) = stack.pop() {
@@ -611,7 +612,7 @@ impl Emitter<'_> {
             }
         }
         // Nodes of this region that a branch arm uses must be computed before the branch.
-        let mut extra: HashMap<Id, Vec<Id>> = HashMap::new();
+        let mut extra: FastMap<Id, Vec<Id>> = FastMap::default();
         let mut force: BTreeSet<Id> = BTreeSet::new();
         for (id, reads) in &arm_reads {
             let deps: Vec<Id> = reads
@@ -622,7 +623,7 @@ impl Emitter<'_> {
             force.extend(deps.iter().copied());
             extra.insert(*id, deps);
         }
-        let mut uses: HashMap<Id, usize> = HashMap::new();
+        let mut uses: FastMap<Id, usize> = FastMap::default();
         for &id in &order_seen {
             for o in self.reads(id) {
                 if in_s.contains_key(&o) {
@@ -650,7 +651,7 @@ impl Emitter<'_> {
         // after the sincos, was added after it, on the way to the division (BENCHMARKS.md,
         // 26). The operands of a node at a higher level than theirs are bound by name, so
         // that they are computed before the call instead of inside the expression after it.
-        let mut levels: HashMap<Id, u32> = HashMap::new();
+        let mut levels: FastMap<Id, u32> = FastMap::default();
         for &id in &topo {
             self.level(id, &in_s, &extra, &mut levels);
         }
@@ -860,7 +861,7 @@ impl Emitter<'_> {
     /// emitted: the region's nodes (`region_nodes`), the nodes of the enclosing regions
     /// (`outer`) that they read, and the same for the arms of its branches, each arm with what
     /// its branch's condition tells there and inside the region, whose nodes it then reads.
-    fn reached(&mut self, roots: &[Id], outer: &[&HashMap<Id, usize>]) -> BTreeSet<Id> {
+    fn reached(&mut self, roots: &[Id], outer: &[&FastMap<Id, usize>]) -> BTreeSet<Id> {
         let (nodes, order) = self.region_nodes(roots, outer);
         let is_outer = |id: &Id| outer.iter().any(|m| m.contains_key(id));
         let mut out: BTreeSet<Id> = roots
@@ -930,11 +931,11 @@ impl Emitter<'_> {
         &mut self,
         outputs: &[Id],
         body: TokenStream,
-        outer: &HashMap<Id, Ident>,
+        outer: &FastMap<Id, Ident>,
         inputs: &BTreeSet<(u16, u16)>,
     ) -> (TokenStream, TokenStream) {
         let float = self.scalar.ident();
-        let mut known: HashMap<String, TokenStream> = HashMap::new();
+        let mut known: FastMap<String, TokenStream> = FastMap::default();
         for (id, name) in outer {
             let ty = if self.is_bool(*id) {
                 quote! { bool }
@@ -1015,8 +1016,8 @@ impl Emitter<'_> {
     fn eager_reach(
         &self,
         roots: &[Id],
-        region: &HashMap<Id, usize>,
-        outer: &[&HashMap<Id, usize>],
+        region: &FastMap<Id, usize>,
+        outer: &[&FastMap<Id, usize>],
     ) -> BTreeSet<Id> {
         let mut seen = BTreeSet::new();
         let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
@@ -1039,9 +1040,9 @@ impl Emitter<'_> {
     fn level(
         &self,
         id: Id,
-        in_s: &HashMap<Id, usize>,
-        extra: &HashMap<Id, Vec<Id>>,
-        levels: &mut HashMap<Id, u32>,
+        in_s: &FastMap<Id, usize>,
+        extra: &FastMap<Id, Vec<Id>>,
+        levels: &mut FastMap<Id, u32>,
     ) {
         let node = self.g.node(id);
         let below = self
@@ -1065,7 +1066,7 @@ impl Emitter<'_> {
 
     /// What must be computed before `id` in its region: its eager operands, and for a branch
     /// the region's nodes its arms read (`extra`).
-    fn scheduled_operands(&self, id: Id, extra: &HashMap<Id, Vec<Id>>) -> Vec<Id> {
+    fn scheduled_operands(&self, id: Id, extra: &FastMap<Id, Vec<Id>>) -> Vec<Id> {
         let mut operands = self.reads(id);
         operands.extend(extra.get(&id).into_iter().flatten());
         operands
@@ -1073,7 +1074,7 @@ impl Emitter<'_> {
 
     /// Whether computing `roots` (outside the region `in_s` and the names bound) calls a
     /// library function.
-    fn calls_within(&self, roots: &[Id], in_s: &HashMap<Id, usize>) -> bool {
+    fn calls_within(&self, roots: &[Id], in_s: &FastMap<Id, usize>) -> bool {
         let mut seen = BTreeSet::new();
         let mut stack: Vec<Id> = roots.to_vec();
         while let Some(id) = stack.pop() {
@@ -1092,8 +1093,8 @@ impl Emitter<'_> {
     fn topo(
         &self,
         id: Id,
-        in_s: &HashMap<Id, usize>,
-        extra: &HashMap<Id, Vec<Id>>,
+        in_s: &FastMap<Id, usize>,
+        extra: &FastMap<Id, Vec<Id>>,
         done: &mut BTreeSet<Id>,
         out: &mut Vec<Id>,
     ) {

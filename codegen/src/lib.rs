@@ -14,7 +14,7 @@ use std::collections::BTreeSet;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote, ToTokens};
 
-use quatspec_core::expand::{expand_entry, expand_with};
+use quatspec_core::expand::{expand_entry, expand_with, Expanded};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Entry, EntryKind, Func, Spec, Type};
 
@@ -171,8 +171,47 @@ pub fn generate_function(
     scalar: Scalar,
     lanes: bool,
 ) -> Vec<Function> {
+    function_from(
+        spec,
+        idx,
+        layout,
+        scalar,
+        lanes,
+        &EntryGraphs::of(spec, idx, layout),
+    )
+}
+
+/// An entry's expansions in one layout: its body and its checked variant's guard. They do not
+/// depend on the scalar type, so the two modules of a layout share them.
+struct EntryGraphs {
+    body: Expanded,
+    guard: Option<Expanded>,
+}
+
+impl EntryGraphs {
+    fn of(spec: &Spec, idx: usize, layout: Layout) -> EntryGraphs {
+        let e = &spec.entries[idx];
+        EntryGraphs {
+            body: expand_entry(spec, idx, layout),
+            guard: e
+                .checked
+                .as_ref()
+                .map(|c| expand_with(spec, idx, layout, &c.guard)),
+        }
+    }
+}
+
+/// [`generate_function`] from the entry's expansions.
+fn function_from(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    scalar: Scalar,
+    lanes: bool,
+    graphs: &EntryGraphs,
+) -> Vec<Function> {
     let e = &spec.entries[idx];
-    let x = expand_entry(spec, idx, layout);
+    let x = &graphs.body;
     let body = emit::emit(&x.graph, &x.outputs, &e.params, layout, scalar);
     let lane_form = (lanes && scalar == Scalar::F32 && e.ret == Type::Quat)
         .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
@@ -232,8 +271,7 @@ pub fn generate_function(
         ops: body.ops,
         funcs: body.funcs,
     }];
-    if let Some(c) = &e.checked {
-        let g = expand_with(spec, idx, layout, &c.guard);
+    if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
         let guard = emit::emit(&g.graph, &g.outputs, &e.params, layout, scalar);
         let cname = format_ident!("{}", c.name);
         let args: Vec<Ident> = e
@@ -428,6 +466,30 @@ pub fn generate_module(
     selection: &Selection,
     provenance: &Provenance,
 ) -> Module {
+    let mut graphs = Vec::new();
+    module_from(
+        spec,
+        layout,
+        scalar,
+        backend,
+        selection,
+        provenance,
+        &mut graphs,
+    )
+}
+
+/// [`generate_module`], with the expansions of the layout's entries by index, filled as they
+/// are first needed.
+fn module_from(
+    spec: &Spec,
+    layout: Layout,
+    scalar: Scalar,
+    backend: MathBackend,
+    selection: &Selection,
+    provenance: &Provenance,
+    graphs: &mut Vec<Option<EntryGraphs>>,
+) -> Module {
+    graphs.resize_with(spec.entries.len(), || None);
     let mut funcs: BTreeSet<Func> = BTreeSet::new();
     let mut items: Vec<TokenStream> = Vec::new();
     let mut table_items: Vec<TokenStream> = Vec::new();
@@ -446,7 +508,15 @@ pub fn generate_module(
         if !wanted {
             continue;
         }
-        for f in generate_function(spec, i, layout, scalar, !selection.scalar_only) {
+        let entry_graphs = graphs[i].get_or_insert_with(|| EntryGraphs::of(spec, i, layout));
+        for f in function_from(
+            spec,
+            i,
+            layout,
+            scalar,
+            !selection.scalar_only,
+            entry_graphs,
+        ) {
             // A checked variant only when it is selected; its base always comes with it.
             let variant_unwanted = e.kind == EntryKind::Public
                 && f.name != e.name
@@ -561,6 +631,11 @@ pub fn module_file_name(layout: Layout, scalar: Scalar) -> String {
 }
 
 /// All four modules of the `quatspec` crate, as (file name, text), in a fixed order.
+///
+/// Each layout's two modules are generated on a thread of their own, from expansions they
+/// share; the layouts share nothing. The text does not depend on the threads: each module is
+/// generated as it would be alone, and the results are put in the order of [`Layout::ALL`]
+/// and [`Scalar::ALL`].
 pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
     let prov = Provenance::crate_build();
     let sel = Selection {
@@ -568,23 +643,34 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
         table: true,
         scalar_only: false,
     };
-    let mut out = Vec::new();
-    for layout in Layout::ALL {
-        for scalar in Scalar::ALL {
-            out.push((
-                module_file_name(layout, scalar),
-                generate_module(
+    let layout_modules = |layout: Layout| {
+        let mut graphs = Vec::new();
+        Scalar::ALL
+            .iter()
+            .map(|&scalar| {
+                let module = module_from(
                     spec,
                     layout,
                     scalar,
                     MathBackend::CrateFeatures,
                     &sel,
                     &prov,
-                ),
-            ));
-        }
-    }
-    out
+                    &mut graphs,
+                );
+                (module_file_name(layout, scalar), module)
+            })
+            .collect::<Vec<_>>()
+    };
+    std::thread::scope(|s| {
+        let threads: Vec<_> = Layout::ALL
+            .iter()
+            .map(|&layout| s.spawn(move || layout_modules(layout)))
+            .collect();
+        threads
+            .into_iter()
+            .flat_map(|t| t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    })
 }
 
 pub use quatspec_core::{project_spec, SPEC_PATH};

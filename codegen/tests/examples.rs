@@ -460,9 +460,41 @@ fn first_difference(a: &str, b: &str) -> String {
 fn generating_the_project_spec_twice_gives_identical_text() {
     let parse = || quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
     let first = generate_crate(&parse());
-    // The second run parses and generates again on another thread: every hash map of the
-    // pipeline gets other seeds, so any dependence on their order shows as a difference.
-    let second = std::thread::spawn(move || generate_crate(&parse()))
+    // The second run parses again on another thread and generates each module alone, in
+    // another order, without the threads and shared expansions of `generate_crate`: any
+    // dependence of the text on those, or on state left by an earlier module, shows here.
+    let second = std::thread::spawn(move || {
+        let spec = parse();
+        let prov = Provenance::crate_build();
+        let sel = Selection {
+            functions: None,
+            table: true,
+            scalar_only: false,
+        };
+        let mut modules: Vec<(String, Module)> = Vec::new();
+        for scalar in Scalar::ALL.iter().rev() {
+            for layout in Layout::ALL.iter().rev() {
+                let name = quatspec_codegen::module_file_name(*layout, *scalar);
+                let m = generate_module(
+                    &spec,
+                    *layout,
+                    *scalar,
+                    MathBackend::CrateFeatures,
+                    &sel,
+                    &prov,
+                );
+                modules.push((name, m));
+            }
+        }
+        modules.sort_by_key(|(name, _)| {
+            first
+                .iter()
+                .position(|(n, _)| n == name)
+                .unwrap_or(usize::MAX)
+        });
+        (first, modules)
+    });
+    let (first, second) = second
         .join()
         .unwrap_or_else(|p| panic!("the second run {}", panic_text(p.as_ref())));
     assert_eq!(first.len(), 4);

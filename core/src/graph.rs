@@ -6,7 +6,7 @@
 //! structural zeros of the table's block matrices, `x - x = 0`), so they never change a finite
 //! result.
 
-use std::collections::HashMap;
+use crate::hash::FastMap;
 
 use crate::model::{CmpOp, Func, TypeConst};
 use crate::rational::Rational;
@@ -95,7 +95,7 @@ impl Node {
 #[derive(Clone, Debug, Default)]
 pub struct Graph {
     nodes: Vec<Node>,
-    index: HashMap<Node, Id>,
+    index: FastMap<Node, Id>,
     /// Per node, the number of function calls and branches on its longest path from the
     /// inputs (a branch's arms included).
     depth: Vec<u32>,

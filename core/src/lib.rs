@@ -8,6 +8,7 @@ pub mod error;
 pub mod eval;
 pub mod expand;
 pub mod graph;
+pub mod hash;
 pub mod layout;
 pub mod model;
 pub mod rational;

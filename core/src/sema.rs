@@ -48,6 +48,7 @@ pub fn parse_spec(file: &str, source: &str) -> Result<Spec> {
         ));
     }
     let ast = syn::parse_file(source).map_err(|e| file_error(file, source, &e))?;
+    let lines: Vec<&str> = source.lines().collect();
     if ast.items.is_empty() {
         return Err(SpecError::new(
             file,
@@ -178,7 +179,7 @@ pub fn parse_spec(file: &str, source: &str) -> Result<Spec> {
             ret: sig.ret,
             locals: ck.locals,
             body,
-            formula: formula_text(source, &f.block),
+            formula: formula_text(&lines, &f.block),
         });
     }
     check_cycles(file, &entries, &calls)?;
@@ -630,11 +631,10 @@ fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
     })
 }
 
-/// The text of a block between its braces, dedented.
-fn formula_text(source: &str, block: &syn::Block) -> String {
+/// The text of a block between its braces, dedented, from the spec's `lines`.
+fn formula_text(lines: &[&str], block: &syn::Block) -> String {
     let open = block.brace_token.span.open().start();
     let close = block.brace_token.span.close().start();
-    let lines: Vec<&str> = source.lines().collect();
     let mut body: Vec<String> = Vec::new();
     for l in open.line..=close.line {
         let Some(text) = lines.get(l.wrapping_sub(1)) else {
