@@ -11,6 +11,7 @@ use std::fmt;
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
+use syn::{BinOp, Expr, Pat, UnOp};
 
 use quatspec_core::graph::{Graph, Id, Node};
 use quatspec_core::hash::FastMap;
@@ -19,6 +20,7 @@ use quatspec_core::model::{CmpOp, Func, Param, Type, TypeConst};
 use quatspec_core::rational::Rational;
 use quatspec_core::sema::component_names;
 
+use crate::ast;
 use crate::Scalar;
 
 /// Operation counts of generated code (for a branch, its costlier arm).
@@ -91,30 +93,64 @@ const MUL: u8 = 5;
 const UNARY: u8 = 6;
 const ATOM: u8 = 7;
 
-/// A `let` statement: the names it binds (`None` for `_`), its value and the whole statement;
-/// for a branch, its parts, to render it again as a tail whose values take another shape.
-#[derive(Clone)]
+/// A statement of a region: `let` of a value or of a branch's values, with the names it binds
+/// (`None` for `_`), or an out-of-line arm's function. A branch keeps its parts, rendered only
+/// when the statement is final ([`Stmt::into_syn`]) or the region's tail (`tail`), in the shape
+/// the tail takes: each is rendered once, without copies of its arms.
 struct Stmt {
     names: Vec<Option<Ident>>,
-    rhs: TokenStream,
-    tokens: TokenStream,
-    branch: Option<Box<BranchParts>>,
+    kind: StmtKind,
+}
+
+enum StmtKind {
+    Let(Box<Expr>),
+    Branch(Box<BranchParts>),
+    /// An out-of-line arm's function.
+    Item(Box<syn::Stmt>),
+}
+
+impl Stmt {
+    /// The statement as syn's tree: `let t3 = ..;`, `let (t4, _) = if .. { .. } else { .. };`.
+    fn into_syn(self) -> syn::Stmt {
+        let pattern = || {
+            let mut pats: Vec<Pat> = self
+                .names
+                .iter()
+                .map(|n| match n {
+                    Some(n) => ast::pat_var(n),
+                    None => ast::pat_wild(),
+                })
+                .collect();
+            if pats.len() == 1 {
+                pats.remove(0)
+            } else {
+                ast::pat_tuple(pats)
+            }
+        };
+        match self.kind {
+            StmtKind::Let(e) => ast::let_stmt(pattern(), *e),
+            StmtKind::Branch(b) => {
+                let order: Vec<usize> = (0..self.names.len()).collect();
+                let pat = pattern();
+                ast::let_stmt(pat, render_branch(*b, Shape::Tuple, &order))
+            }
+            StmtKind::Item(s) => *s,
+        }
+    }
 }
 
 /// A branch's condition and arms.
-#[derive(Clone)]
 struct BranchParts {
-    cond: TokenStream,
+    cond: Expr,
     then: Arm,
     els: Arm,
 }
 
 /// A branch arm: its statements and values, or the call of the function it was outlined to
 /// (which returns a tuple of its `n` values, or the one value).
-#[derive(Clone)]
 enum Arm {
-    Inline(Vec<Stmt>, Vec<TokenStream>),
-    Call(TokenStream, usize),
+    Inline(Vec<Stmt>, Vec<Expr>),
+    Call(Expr, usize),
 }
 
 /// How a region's values are returned: as a tuple (or the one value), or as a function's
@@ -126,59 +162,69 @@ enum Shape {
 }
 
 impl Shape {
-    fn wrap(self, exprs: &[TokenStream]) -> TokenStream {
+    fn wrap(self, mut exprs: Vec<Expr>) -> Expr {
         match self {
-            Shape::Tuple if exprs.len() == 1 => exprs[0].clone(),
-            Shape::Tuple => quote! { (#(#exprs),*) },
-            Shape::Result(ty) => result_tokens(ty, exprs),
+            Shape::Tuple if exprs.len() == 1 => exprs.remove(0),
+            Shape::Tuple => ast::tuple(exprs),
+            Shape::Result(ty) => result_expr(ty, exprs),
         }
     }
 }
 
 /// A function's result of type `ty` from its component values, in order.
-fn result_tokens(ty: Type, exprs: &[TokenStream]) -> TokenStream {
+fn result_expr(ty: Type, mut exprs: Vec<Expr>) -> Expr {
     match ty {
-        Type::Scalar | Type::Bool => exprs[0].clone(),
-        Type::Vec3 | Type::Row3 | Type::Quat => quote! { [#(#exprs),*] },
+        Type::Scalar | Type::Bool => exprs.remove(0),
+        Type::Vec3 | Type::Row3 | Type::Quat => ast::array(exprs),
         Type::Mat3 | Type::Mat4 => {
             let n = if ty == Type::Mat3 { 3 } else { 4 };
-            let rows: Vec<TokenStream> = exprs.chunks(n).map(|r| quote! { [#(#r),*] }).collect();
-            quote! { [#(#rows),*] }
+            let mut rows = Vec::new();
+            let mut it = exprs.into_iter();
+            loop {
+                let row: Vec<Expr> = it.by_ref().take(n).collect();
+                if row.is_empty() {
+                    break;
+                }
+                rows.push(ast::array(row));
+            }
+            ast::array(rows)
         }
     }
 }
 
 /// `if c { .. } else { .. }` with each arm's values in `shape`, in the order `order` (the
 /// indices of the branch's values: `0..n` for all of them as they come).
-fn render_branch(b: &BranchParts, shape: Shape, order: &[usize]) -> TokenStream {
+fn render_branch(b: BranchParts, shape: Shape, order: &[usize]) -> Expr {
     let identity = is_identity(order);
-    let arm = |a: &Arm| match a {
+    let arm = |a: Arm| match a {
         Arm::Inline(stmts, exprs) => {
-            let exprs: Vec<TokenStream> = order.iter().map(|&i| exprs[i].clone()).collect();
-            let (s, v) = tail(stmts.clone(), &exprs, shape);
-            quote! { #(#s)* #v }
+            let exprs: Vec<Expr> = if identity && order.len() == exprs.len() {
+                exprs
+            } else {
+                order.iter().map(|&i| exprs[i].clone()).collect()
+            };
+            let (s, v) = tail(stmts, exprs, shape);
+            ast::block(s, v)
         }
-        Arm::Call(call, n) if identity && *n == order.len() && matches!(shape, Shape::Tuple) => {
-            call.clone()
+        Arm::Call(call, n) if identity && n == order.len() && matches!(shape, Shape::Tuple) => {
+            ast::block(Vec::new(), call)
         }
         Arm::Call(call, n) => {
-            let parts: Vec<TokenStream> = order
+            let values = ident("values");
+            let parts: Vec<Expr> = order
                 .iter()
-                .map(|&i| {
-                    let i = proc_macro2::Literal::usize_unsuffixed(i);
-                    quote! { values.#i }
-                })
+                .map(|&i| ast::field(ast::var(&values), i))
                 .collect();
-            let v = if *n == 1 {
-                shape.wrap(&[quote! { values }])
+            let v = if n == 1 {
+                shape.wrap(vec![ast::var(&values)])
             } else {
-                shape.wrap(&parts)
+                shape.wrap(parts)
             };
-            quote! { let values = #call; #v }
+            ast::block(vec![ast::let_stmt(ast::pat_var(&values), call)], v)
         }
     };
-    let (cond, then, els) = (&b.cond, arm(&b.then), arm(&b.els));
-    quote! { if #cond { #then } else { #els } }
+    let BranchParts { cond, then, els } = b;
+    ast::if_else(cond, arm(then), arm(els))
 }
 
 /// Whether `order` takes every value where it is.
@@ -192,20 +238,14 @@ fn is_identity(order: &[usize]) -> bool {
 /// s first), with each arm's values in `shape` and that order: a quaternion function that ends
 /// in a branch returns `[..]` from each arm, which the compiler's vectorizer handles better
 /// than a tuple assembled after the branch.
-fn tail(
-    mut stmts: Vec<Stmt>,
-    exprs: &[TokenStream],
-    shape: Shape,
-) -> (Vec<TokenStream>, TokenStream) {
+fn tail(mut stmts: Vec<Stmt>, exprs: Vec<Expr>, shape: Shape) -> (Vec<syn::Stmt>, Expr) {
     if let Some(last) = stmts.last() {
         // For each value, the index of the name of the last statement it is.
         let order: Option<Vec<usize>> = exprs
             .iter()
             .map(|e| {
-                let e = e.to_string();
-                last.names
-                    .iter()
-                    .position(|n| n.as_ref().is_some_and(|n| *n == e))
+                let e = ast::as_var(e)?;
+                last.names.iter().position(|n| n.as_ref() == Some(e))
             })
             .collect();
         let order = order.filter(|o| {
@@ -214,45 +254,70 @@ fn tail(
         });
         if let Some(order) = order {
             let identity = is_identity(order.as_slice());
-            let value = match &last.branch {
-                Some(b) => Some(render_branch(b, shape, &order)),
-                None if identity => Some(shape.wrap(std::slice::from_ref(&last.rhs))),
-                None => None,
+            let value = match stmts.pop() {
+                Some(Stmt {
+                    kind: StmtKind::Branch(b),
+                    ..
+                }) => render_branch(*b, shape, &order),
+                Some(Stmt {
+                    kind: StmtKind::Let(e),
+                    ..
+                }) if identity => shape.wrap(vec![*e]),
+                other => {
+                    stmts.extend(other);
+                    shape.wrap(exprs)
+                }
             };
-            if let Some(value) = value {
-                stmts.pop();
-                return (stmts.into_iter().map(|s| s.tokens).collect(), value);
-            }
+            return (stmts.into_iter().map(Stmt::into_syn).collect(), value);
         }
     }
     (
-        stmts.into_iter().map(|s| s.tokens).collect(),
+        stmts.into_iter().map(Stmt::into_syn).collect(),
         shape.wrap(exprs),
     )
 }
 
 /// The emitted body of a function.
 pub struct Body {
-    pub stmts: Vec<TokenStream>,
-    pub exprs: Vec<TokenStream>,
-    /// For a single output: the statements and the tail value, with a trailing binding folded.
-    pub single: Option<(Vec<TokenStream>, TokenStream)>,
     pub ops: OpCount,
     pub funcs: BTreeSet<Func>,
     /// The code negates a comparison, `!(a >= b)`: true for a NaN operand as well, which is
     /// what the spec means by it, and which clippy's `neg_cmp_op_on_partial_ord` flags; the
     /// function then allows that lint.
     pub negated_comparison: bool,
-    head: Vec<TokenStream>,
+    head: Vec<syn::Stmt>,
     body: Vec<Stmt>,
+    exprs: Vec<Expr>,
 }
 
 impl Body {
     /// The statements and the value of the function's result of type `ty`, with a trailing
     /// binding folded (a trailing branch returns the result from each arm).
-    pub fn result(&self, ty: Type) -> (Vec<TokenStream>, TokenStream) {
-        let (s, v) = tail(self.body.clone(), &self.exprs, Shape::Result(ty));
-        (self.head.iter().cloned().chain(s).collect(), v)
+    pub fn into_result(self, ty: Type) -> (Vec<syn::Stmt>, Expr) {
+        let (s, v) = tail(self.body, self.exprs, Shape::Result(ty));
+        (self.head.into_iter().chain(s).collect(), v)
+    }
+
+    /// For a single output, the statements and the value, with a trailing binding folded;
+    /// else the statements and `None`.
+    pub fn into_single(self) -> (Vec<syn::Stmt>, Option<Expr>) {
+        if self.exprs.len() == 1 {
+            let (s, v) = tail(self.body, self.exprs, Shape::Tuple);
+            (self.head.into_iter().chain(s).collect(), Some(v))
+        } else {
+            let (stmts, _) = self.into_parts();
+            (stmts, None)
+        }
+    }
+
+    /// The statements and the values of the outputs, in order.
+    pub fn into_parts(self) -> (Vec<syn::Stmt>, Vec<Expr>) {
+        let stmts = self
+            .head
+            .into_iter()
+            .chain(self.body.into_iter().map(Stmt::into_syn))
+            .collect();
+        (stmts, self.exprs)
     }
 }
 
@@ -276,24 +341,13 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
     let (body, exprs, ops) = em.region(outputs);
     let read = std::mem::take(&mut em.inputs_read);
     let head = em.destructure(params, layout, &|component| read.contains(&component));
-    let single = (exprs.len() == 1).then(|| {
-        let (s, v) = tail(body.clone(), &exprs, Shape::Tuple);
-        (head.iter().cloned().chain(s).collect(), v)
-    });
-    let stmts = head
-        .iter()
-        .cloned()
-        .chain(body.iter().map(|s| s.tokens.clone()))
-        .collect();
     Body {
-        stmts,
-        exprs,
-        single,
         ops,
         funcs: em.funcs,
         negated_comparison: em.negated_comparison,
         head,
         body,
+        exprs,
     }
 }
 
@@ -438,7 +492,7 @@ impl Emitter<'_> {
         params: &[Param],
         layout: Layout,
         read: &dyn Fn((u16, u16)) -> bool,
-    ) -> Vec<TokenStream> {
+    ) -> Vec<syn::Stmt> {
         let mut stmts = Vec::new();
         for (pi, p) in params.iter().enumerate() {
             let pi16 = pi as u16;
@@ -467,39 +521,33 @@ impl Emitter<'_> {
                     if any {
                         self.inputs.insert((pi16, 0), pname.clone());
                     } else {
-                        stmts.push(quote! { let _ = #pname; });
+                        stmts.push(ast::let_stmt(ast::pat_wild(), ast::var(&pname)));
                     }
                 }
-                _ if !any => stmts.push(quote! { let _ = #pname; }),
+                _ if !any => stmts.push(ast::let_stmt(ast::pat_wild(), ast::var(&pname))),
                 _ => {
-                    let mut pat = |index: usize| -> TokenStream {
+                    let mut pat = |index: usize| -> Pat {
                         if used.contains(&index) {
                             let id = ident(&name_at(index));
                             self.inputs.insert((pi16, index as u16), id.clone());
-                            quote! { #id }
+                            ast::pat_var(&id)
                         } else {
-                            quote! { _ }
+                            ast::pat_wild()
                         }
                     };
-                    let tokens = match p.ty {
+                    let pattern = match p.ty {
                         Type::Vec3 | Type::Row3 | Type::Quat => {
-                            let elems: Vec<TokenStream> =
-                                (0..p.ty.components()).map(&mut pat).collect();
-                            quote! { [#(#elems),*] }
+                            ast::pat_array((0..p.ty.components()).map(&mut pat).collect())
                         }
                         _ => {
                             let n = if p.ty == Type::Mat3 { 3 } else { 4 };
-                            let rows: Vec<TokenStream> = (0..n)
-                                .map(|i| {
-                                    let elems: Vec<TokenStream> =
-                                        (0..n).map(|j| pat(i * n + j)).collect();
-                                    quote! { [#(#elems),*] }
-                                })
+                            let rows: Vec<Pat> = (0..n)
+                                .map(|i| ast::pat_array((0..n).map(|j| pat(i * n + j)).collect()))
                                 .collect();
-                            quote! { [#(#rows),*] }
+                            ast::pat_array(rows)
                         }
                     };
-                    stmts.push(quote! { let #tokens = #pname; });
+                    stmts.push(ast::let_stmt(pattern, ast::var(&pname)));
                 }
             }
         }
@@ -580,7 +628,7 @@ impl Emitter<'_> {
     }
 
     /// Emits the computation of `roots` given what is bound so far.
-    fn region(&mut self, roots: &[Id]) -> (Vec<Stmt>, Vec<TokenStream>, OpCount) {
+    fn region(&mut self, roots: &[Id]) -> (Vec<Stmt>, Vec<Expr>, OpCount) {
         let roots: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
         let roots = &roots[..];
         let (mut in_s, mut order_seen) = self.region_nodes(roots, &[]);
@@ -711,27 +759,12 @@ impl Emitter<'_> {
                                 })
                         })
                         .collect();
-                    let pats: Vec<TokenStream> = names
-                        .iter()
-                        .map(|n| match n {
-                            Some(n) => quote! { #n },
-                            None => quote! { _ },
-                        })
-                        .collect();
-                    let pat = if pats.len() == 1 {
-                        pats[0].clone()
-                    } else {
-                        quote! { (#(#pats),*) }
-                    };
                     let then_arm = if cold {
-                        let (s, v) = tail(ts, &te, Shape::Tuple);
-                        let body = quote! { #(#s)* #v };
-                        let (item, call) = self.outline(&then, body, &saved, &then_inputs);
+                        let (s, v) = tail(ts, te, Shape::Tuple);
+                        let (item, call) = self.outline(&then, s, v, &saved, &then_inputs);
                         stmts.push(Stmt {
-                            tokens: item,
                             names: Vec::new(),
-                            rhs: TokenStream::new(),
-                            branch: None,
+                            kind: StmtKind::Item(Box::new(item)),
                         });
                         Arm::Call(call, then.len())
                     } else {
@@ -742,13 +775,9 @@ impl Emitter<'_> {
                         then: then_arm,
                         els: Arm::Inline(es, ee),
                     };
-                    let order: Vec<usize> = (0..then.len()).collect();
-                    let rhs = render_branch(&parts, Shape::Tuple, &order);
                     stmts.push(Stmt {
-                        tokens: quote! { let #pat = #rhs; },
                         names,
-                        rhs,
-                        branch: Some(Box::new(parts)),
+                        kind: StmtKind::Branch(Box::new(parts)),
                     });
                 }
                 _ => {
@@ -764,13 +793,11 @@ impl Emitter<'_> {
     }
 
     /// `let tN = e;` for node `id`, which reads `tN` from then on.
-    fn bind(&mut self, stmts: &mut Vec<Stmt>, id: Id, e: TokenStream) {
+    fn bind(&mut self, stmts: &mut Vec<Stmt>, id: Id, e: Expr) {
         let name = self.fresh();
         stmts.push(Stmt {
-            tokens: quote! { let #name = #e; },
             names: vec![Some(name.clone())],
-            rhs: e,
-            branch: None,
+            kind: StmtKind::Let(Box::new(e)),
         });
         self.names.insert(id, name);
     }
@@ -930,10 +957,11 @@ impl Emitter<'_> {
     fn outline(
         &mut self,
         outputs: &[Id],
-        body: TokenStream,
+        stmts: Vec<syn::Stmt>,
+        value: Expr,
         outer: &FastMap<Id, Ident>,
         inputs: &BTreeSet<(u16, u16)>,
-    ) -> (TokenStream, TokenStream) {
+    ) -> (syn::Stmt, Expr) {
         let float = self.scalar.ident();
         let mut known: FastMap<String, TokenStream> = FastMap::default();
         for (id, name) in outer {
@@ -947,6 +975,7 @@ impl Emitter<'_> {
         // The names bound before are the generator's own (`t0`, ..), which no spec name takes,
         // so that an identifier of the body with such a name is a read of it.
         let mut used: BTreeSet<String> = BTreeSet::new();
+        let body = quote! { #(#stmts)* #value };
         collect_idents(&body, &mut |i| {
             let n = i.to_string();
             if known.contains_key(&n) {
@@ -966,7 +995,7 @@ impl Emitter<'_> {
                 quote! { #i: #t }
             })
             .collect();
-        let args: Vec<Ident> = used.iter().map(|n| ident(n)).collect();
+        let args: Vec<Expr> = used.iter().map(|n| ast::var(&ident(n))).collect();
         let types: Vec<TokenStream> = outputs
             .iter()
             .map(|o| {
@@ -984,13 +1013,17 @@ impl Emitter<'_> {
         };
         let name = format_ident!("cold{}", self.cold_count);
         self.cold_count += 1;
-        let item = quote! {
-            #[cold]
-            #[inline(never)]
-            #[allow(clippy::too_many_arguments)]
-            fn #name(#(#params),*) -> #ret { #body }
-        };
-        (item, quote! { #name(#(#args),*) })
+        let item = ast::item_fn(
+            Vec::new(),
+            quote! {
+                #[cold]
+                #[inline(never)]
+                #[allow(clippy::too_many_arguments)]
+                fn #name(#(#params),*) -> #ret {}
+            },
+            ast::block(stmts, value).stmts,
+        );
+        (syn::Stmt::Item(item), ast::call(ast::var(&name), args))
     }
 
     /// Whether a node is a Bool (a comparison, a logical operation, a Bool constant or such a
@@ -1113,30 +1146,30 @@ impl Emitter<'_> {
         out.push(id);
     }
 
-    fn wrap(&self, (t, p): (TokenStream, u8), need: u8) -> TokenStream {
+    fn wrap(&self, (t, p): (Expr, u8), need: u8) -> Expr {
         if p < need {
-            quote! { (#t) }
+            ast::paren(t)
         } else {
             t
         }
     }
 
-    fn literal(&self, r: Rational) -> (TokenStream, u8) {
-        let lit = |s: &str| -> TokenStream {
-            let l = syn::LitFloat::new(s, Span::call_site());
-            quote! { #l }
-        };
+    fn literal(&self, r: Rational) -> (Expr, u8) {
         let (neg, written) = written(r);
         let (body, prec) = match written {
-            Written::Decimal(d) => (lit(&d), ATOM),
-            Written::Quotient(n, d) => {
-                let (n, d) = (lit(&n), lit(&d));
-                (quote! { #n / #d }, MUL)
-            }
+            Written::Decimal(d) => (ast::float(&d), ATOM),
+            Written::Quotient(n, d) => (
+                ast::binary(
+                    ast::float(&n),
+                    BinOp::Div(Default::default()),
+                    ast::float(&d),
+                ),
+                MUL,
+            ),
         };
         if neg {
             let inner = self.wrap((body, prec), UNARY);
-            (quote! { -#inner }, UNARY)
+            (ast::unary(UnOp::Neg(Default::default()), inner), UNARY)
         } else {
             (body, prec)
         }
@@ -1213,31 +1246,45 @@ impl Emitter<'_> {
         (x, lo, hi): (Id, Id, Id),
         inside: bool,
         ops: &mut OpCount,
-    ) -> TokenStream {
+    ) -> Expr {
         // `f32::to_bits(..)`, not `.to_bits()`: a bound written as a literal has no type of
         // its own.
-        let ty = self.scalar.ident();
+        let ty = self.scalar.name();
+        let to_bits = |e: Expr| ast::call(ast::path(&[ty, "to_bits"]), vec![e]);
         let x = self.render(x, ops).0;
         let lo = self.render(lo, ops).0;
         let hi = self.render(hi, ops).0;
         let op = if inside {
-            quote! { < }
+            BinOp::Lt(Default::default())
         } else {
-            quote! { >= }
+            BinOp::Ge(Default::default())
         };
-        quote! {
-            #ty::to_bits(#x).wrapping_sub(#ty::to_bits(#lo) + 1)
-                #op #ty::to_bits(#hi) - #ty::to_bits(#lo) - 1
-        }
+        let sub = || BinOp::Sub(Default::default());
+        // x.to_bits().wrapping_sub(lo.to_bits() + 1) op hi.to_bits() - lo.to_bits() - 1
+        let above_lo = ast::method(
+            to_bits(x),
+            "wrapping_sub",
+            vec![ast::binary(
+                to_bits(lo.clone()),
+                BinOp::Add(Default::default()),
+                ast::int(1),
+            )],
+        );
+        let width = ast::binary(
+            ast::binary(to_bits(hi), sub(), to_bits(lo)),
+            sub(),
+            ast::int(1),
+        );
+        ast::binary(above_lo, op, width)
     }
 
-    fn render(&mut self, id: Id, ops: &mut OpCount) -> (TokenStream, u8) {
+    fn render(&mut self, id: Id, ops: &mut OpCount) -> (Expr, u8) {
         let id = self.resolve(id);
         if let Some(name) = self.names.get(&id) {
-            return (quote! { #name }, ATOM);
+            return (ast::var(name), ATOM);
         }
         if let Some(v) = self.known(id).filter(|_| !self.g.node(id).is_leaf()) {
-            return (quote! { #v }, ATOM);
+            return (ast::boolean(v), ATOM);
         }
         if self.is_constant(id) && !self.g.node(id).is_leaf() {
             let mut uncounted = OpCount::default();
@@ -1250,32 +1297,29 @@ impl Emitter<'_> {
         self.render_node(id, ops)
     }
 
-    fn render_node(&mut self, id: Id, ops: &mut OpCount) -> (TokenStream, u8) {
+    fn render_node(&mut self, id: Id, ops: &mut OpCount) -> (Expr, u8) {
         if let Some(range) = self.open_range(id) {
             ops.cmp += self.comparisons_of_range(id);
             return (self.bits_in_range(range, true, ops), CMP);
         }
         let node = self.g.node(id).clone();
-        let ty = self.scalar.ident();
+        let ty = self.scalar.name();
         match node {
             Node::Const(r) => self.literal(r),
-            Node::TypeConst(c) => {
-                let name = format_ident!("{}", c.rust_const());
-                (quote! { #ty::#name }, ATOM)
-            }
-            Node::BoolConst(b) => (quote! { #b }, ATOM),
+            Node::TypeConst(c) => (ast::path(&[ty, c.rust_const()]), ATOM),
+            Node::BoolConst(b) => (ast::boolean(b), ATOM),
             Node::Input { param, index } => match self.inputs.get(&(param, index)) {
                 Some(n) => {
                     self.inputs_read.insert((param, index));
-                    (quote! { #n }, ATOM)
+                    (ast::var(n), ATOM)
                 }
-                None => (quote! { #ty::NAN }, ATOM),
+                None => (ast::path(&[ty, "NAN"]), ATOM),
             },
             Node::Neg(a) => {
                 ops.neg += 1;
                 let x = self.render(a, ops);
                 let x = self.wrap(x, UNARY);
-                (quote! { -#x }, UNARY)
+                (ast::unary(UnOp::Neg(Default::default()), x), UNARY)
             }
             Node::Not(a) => {
                 ops.cmp += 1;
@@ -1289,48 +1333,49 @@ impl Emitter<'_> {
                 self.negated_comparison |= matches!(self.g.node(a), Node::Cmp(..));
                 let x = self.render(a, ops);
                 let x = self.wrap(x, UNARY);
-                (quote! { !#x }, UNARY)
+                (ast::unary(UnOp::Not(Default::default()), x), UNARY)
             }
             Node::IsFinite(a) => {
                 ops.cmp += 1;
                 let x = self.render(a, ops);
                 let x = self.wrap(x, ATOM);
-                (quote! { #x.is_finite() }, ATOM)
+                (ast::method(x, "is_finite", Vec::new()), ATOM)
             }
             Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
                 let (prec, op) = match node {
                     Node::Add(..) => {
                         ops.add += 1;
-                        (ADD, quote! { + })
+                        (ADD, BinOp::Add(Default::default()))
                     }
                     Node::Sub(..) => {
                         ops.add += 1;
-                        (ADD, quote! { - })
+                        (ADD, BinOp::Sub(Default::default()))
                     }
                     Node::Mul(..) => {
                         ops.mul += 1;
-                        (MUL, quote! { * })
+                        (MUL, BinOp::Mul(Default::default()))
                     }
                     _ => {
                         ops.div += 1;
-                        (MUL, quote! { / })
+                        (MUL, BinOp::Div(Default::default()))
                     }
                 };
                 let x = self.render(a, ops);
                 let x = self.wrap(x, prec);
                 let y = self.render(b, ops);
                 let y = self.wrap(y, prec + 1);
-                (quote! { #x #op #y }, prec)
+                (ast::binary(x, op, y), prec)
             }
             // x == x and x != x, the tests for a number and for NaN, as `is_nan`.
             Node::Cmp(op @ (CmpOp::Eq | CmpOp::Ne), a, b) if a == b => {
                 ops.cmp += 1;
                 let x = self.render(a, ops);
                 let x = self.wrap(x, ATOM);
+                let is_nan = ast::method(x, "is_nan", Vec::new());
                 if op == CmpOp::Eq {
-                    (quote! { !#x.is_nan() }, UNARY)
+                    (ast::unary(UnOp::Not(Default::default()), is_nan), UNARY)
                 } else {
-                    (quote! { #x.is_nan() }, ATOM)
+                    (is_nan, ATOM)
                 }
             }
             Node::Cmp(op, a, b) => {
@@ -1340,14 +1385,14 @@ impl Emitter<'_> {
                 let y = self.render(b, ops);
                 let y = self.wrap(y, ADD);
                 let o = match op {
-                    CmpOp::Lt => quote! { < },
-                    CmpOp::Le => quote! { <= },
-                    CmpOp::Gt => quote! { > },
-                    CmpOp::Ge => quote! { >= },
-                    CmpOp::Eq => quote! { == },
-                    CmpOp::Ne => quote! { != },
+                    CmpOp::Lt => BinOp::Lt(Default::default()),
+                    CmpOp::Le => BinOp::Le(Default::default()),
+                    CmpOp::Gt => BinOp::Gt(Default::default()),
+                    CmpOp::Ge => BinOp::Ge(Default::default()),
+                    CmpOp::Eq => BinOp::Eq(Default::default()),
+                    CmpOp::Ne => BinOp::Ne(Default::default()),
                 };
-                (quote! { #x #o #y }, CMP)
+                (ast::binary(x, o, y), CMP)
             }
             // `&` and `|`, not `&&` and `||`: both sides are comparisons without side effects,
             // and a short-circuit is a branch, which splits the code into blocks: the compiler
@@ -1358,26 +1403,25 @@ impl Emitter<'_> {
             Node::And(a, b) | Node::Or(a, b) => {
                 ops.cmp += 1;
                 let (prec, op) = if matches!(node, Node::And(..)) {
-                    (AND, quote! { & })
+                    (AND, BinOp::BitAnd(Default::default()))
                 } else {
-                    (OR, quote! { | })
+                    (OR, BinOp::BitOr(Default::default()))
                 };
                 // `&` and `|` bind more tightly than comparisons: parenthesize those.
                 let x = self.render(a, ops);
                 let x = self.wrap(x, ADD);
                 let y = self.render(b, ops);
                 let y = self.wrap(y, ADD);
-                (quote! { #x #op #y }, prec)
+                (ast::binary(x, op, y), prec)
             }
             Node::Call(f, args) => {
                 ops.call += 1;
                 self.funcs.insert(f);
-                let name = ident(f.name());
-                let xs: Vec<TokenStream> = args.iter().map(|a| self.render(*a, ops).0).collect();
-                (quote! { math::#name(#(#xs),*) }, ATOM)
+                let xs: Vec<Expr> = args.iter().map(|a| self.render(*a, ops).0).collect();
+                (ast::call(ast::path(&["math", f.name()]), xs), ATOM)
             }
             // Branches and their outputs are always bound before use.
-            Node::Branch { .. } | Node::Proj(..) => (quote! { #ty::NAN }, ATOM),
+            Node::Branch { .. } | Node::Proj(..) => (ast::path(&[ty, "NAN"]), ATOM),
         }
     }
 }

@@ -23,7 +23,7 @@
 use std::collections::BTreeMap;
 
 use proc_macro2::{Ident, TokenStream};
-use quote::{format_ident, quote};
+use quote::{format_ident, quote, ToTokens};
 
 use quatspec_core::graph::{Graph, Id, Node};
 use quatspec_core::layout::Layout;
@@ -527,12 +527,11 @@ impl LaneForm {
             quote! {}
         } else {
             let ids: Vec<Id> = self.computed.iter().map(|(id, _)| *id).collect();
-            let body = emit::emit(g, &ids, params, layout, Scalar::F32);
+            let (pre, exprs) = emit::emit(g, &ids, params, layout, Scalar::F32).into_parts();
             let mut elems = vec![quote! { 0.0 }; 4];
-            for (e, (_, lane)) in body.exprs.iter().zip(&self.computed) {
-                elems[*lane as usize] = e.clone();
+            for (e, (_, lane)) in exprs.iter().zip(&self.computed) {
+                elems[*lane as usize] = e.to_token_stream();
             }
-            let pre = body.stmts;
             quote! {
                 #(#pre)*
                 let computed: [f32; 4] = [#(#elems),*];

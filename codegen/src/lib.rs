@@ -1,9 +1,12 @@
 //! quatspec-codegen: expands the quaternion spec into Rust source.
 //!
-//! spec -> [`quatspec_core`] expansion per layout -> common subexpressions ([`emit`]) -> tokens
-//! with `quote` -> text with `prettyplease`. The output depends on nothing but the spec text and
-//! the generator version: no paths, no timestamps, no hash-map order.
+//! spec -> [`quatspec_core`] expansion per layout -> common subexpressions ([`emit`]) -> syn's
+//! syntax tree, built directly for function bodies ([`ast`]) and parsed from `quote` tokens for
+//! the small parts around them -> text with `prettyplease`. The output depends on nothing but
+//! the spec text and the generator version: no paths, no timestamps, no hash-map order, no
+//! thread count.
 
+pub mod ast;
 pub mod doc;
 pub mod emit;
 pub mod lanes;
@@ -82,7 +85,7 @@ impl Provenance {
 /// One generated function: its name, tokens and operation count.
 pub struct Function {
     pub name: String,
-    pub tokens: TokenStream,
+    pub item: syn::Item,
     pub ops: OpCount,
     pub funcs: BTreeSet<Func>,
 }
@@ -99,16 +102,18 @@ fn ty_tokens(ty: Type, scalar: Scalar) -> TokenStream {
     }
 }
 
-fn doc_attrs(lines: &[String]) -> TokenStream {
-    let attrs = lines.iter().map(|l| {
-        let text = if l.is_empty() {
-            String::new()
-        } else {
-            format!(" {l}")
-        };
-        quote! { #[doc = #text] }
-    });
-    quote! { #(#attrs)* }
+/// `#[doc = " line"]` for each line (`///` comments).
+fn doc_attrs(lines: &[String]) -> Vec<syn::Attribute> {
+    lines
+        .iter()
+        .map(|l| {
+            if l.is_empty() {
+                ast::doc("")
+            } else {
+                ast::doc(&format!(" {l}"))
+            }
+        })
+        .collect()
 }
 
 fn layout_doc(layout: Layout) -> String {
@@ -227,11 +232,12 @@ fn function_from(
         })
         .collect();
     let ret = ty_tokens(e.ret, scalar);
-    let (stmts, result) = body.result(e.ret);
-    let mut doc = entry_doc(spec, e, layout, body.ops);
-    let scalar_body = quote! { #(#stmts)* #result };
+    let (ops, funcs, negated) = (body.ops, body.funcs.clone(), body.negated_comparison);
+    let (stmts, result) = body.into_result(e.ret);
+    let mut doc = entry_doc(spec, e, layout, ops);
+    let scalar_body = ast::block(stmts, result);
     let fn_body = match lane_form {
-        None => scalar_body,
+        None => scalar_body.stmts,
         Some(form) => {
             let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
             doc.push(String::new());
@@ -243,49 +249,63 @@ fn function_from(
                  to `[f32; 4]` that SSE2 intrinsics take.",
                 lops.shuffles, lops.products, lops.sums, lops.sign_flips
             ));
-            quote! {
+            // Only the SSE2 form is parsed from tokens; the scalar form is syn's tree already.
+            let sse2 = quote! {
                 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
                 {
                     #sse2
                 }
+            };
+            let mut stmts = match syn::parse2::<syn::Block>(quote! {{ #sse2 }}) {
+                Ok(b) => b.stmts,
+                Err(err) => vec![syn::Stmt::Item(ast::compile_error(&err))],
+            };
+            let cfg_not: syn::Attribute = syn::parse_quote! {
                 #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-                {
-                    #scalar_body
-                }
-            }
+            };
+            stmts.push(syn::Stmt::Expr(
+                syn::Expr::Block(syn::ExprBlock {
+                    attrs: vec![cfg_not],
+                    label: None,
+                    block: scalar_body,
+                }),
+                None,
+            ));
+            stmts
         }
     };
     let docs = doc_attrs(&doc);
-    let allow = negated_comparison_allow(body.negated_comparison);
-    let tokens = quote! {
-        #docs
-        #[inline]
-        #allow
-        pub fn #name(#(#params),*) -> #ret {
-            #fn_body
-        }
-    };
+    let allow = negated_comparison_allow(negated);
+    let item = ast::item_fn(
+        docs,
+        quote! {
+            #[inline]
+            #allow
+            pub fn #name(#(#params),*) -> #ret {}
+        },
+        fn_body,
+    );
     let mut out = vec![Function {
         name: e.name.clone(),
-        tokens,
-        ops: body.ops,
-        funcs: body.funcs,
+        item,
+        ops,
+        funcs,
     }];
     if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
         let guard = emit::emit(&g.graph, &g.outputs, &e.params, layout, scalar);
         let cname = format_ident!("{}", c.name);
-        let args: Vec<Ident> = e
+        let args: Vec<syn::Expr> = e
             .params
             .iter()
-            .map(|p| format_ident!("{}", p.name))
+            .map(|p| ast::var(&format_ident!("{}", p.name)))
             .collect();
-        let (gstmts, gexpr) = guard
-            .single
-            .clone()
-            .unwrap_or_else(|| (guard.stmts.clone(), quote! { false }));
+        let (guard_ops, guard_funcs) = (guard.ops, guard.funcs.clone());
+        let allow = negated_comparison_allow(guard.negated_comparison);
+        let (gstmts, gexpr) = guard.into_single();
+        let gexpr = gexpr.unwrap_or_else(|| ast::boolean(false));
         let ops = OpCount {
-            cmp: guard.ops.cmp,
-            ..guard.ops
+            cmp: guard_ops.cmp,
+            ..guard_ops
         };
         let lines = vec![
             format!("Table row {}: `{}`, checked.", e.row.unwrap_or(0), e.name),
@@ -300,26 +320,28 @@ fn function_from(
             ),
         ];
         let docs = doc_attrs(&lines);
-        let allow = negated_comparison_allow(guard.negated_comparison);
         // The guard reads only some parameters; the call reads them all.
-        let stmts: Vec<TokenStream> = gstmts
-            .iter()
-            .filter(|s| !s.to_string().starts_with("let _ ="))
-            .cloned()
-            .collect();
+        let stmts: Vec<syn::Stmt> = gstmts.into_iter().filter(|s| !ast::is_discard(s)).collect();
+        // if guard { Some(name(args..)) } else { None }
+        let some = ast::call(ast::path(&["Some"]), vec![ast::call(ast::var(&name), args)]);
+        let value = ast::if_else(
+            gexpr,
+            ast::block(Vec::new(), some),
+            ast::block(Vec::new(), ast::path(&["None"])),
+        );
         out.push(Function {
             name: c.name.clone(),
-            tokens: quote! {
-                #docs
-                #[inline]
-                #allow
-                pub fn #cname(#(#params),*) -> Option<#ret> {
-                    #(#stmts)*
-                    if #gexpr { Some(#name(#(#args),*)) } else { None }
-                }
-            },
+            item: ast::item_fn(
+                docs,
+                quote! {
+                    #[inline]
+                    #allow
+                    pub fn #cname(#(#params),*) -> Option<#ret> {}
+                },
+                ast::block(stmts, value).stmts,
+            ),
             ops,
-            funcs: guard.funcs,
+            funcs: guard_funcs,
         });
     }
     out
@@ -491,8 +513,8 @@ fn module_from(
 ) -> Module {
     graphs.resize_with(spec.entries.len(), || None);
     let mut funcs: BTreeSet<Func> = BTreeSet::new();
-    let mut items: Vec<TokenStream> = Vec::new();
-    let mut table_items: Vec<TokenStream> = Vec::new();
+    let mut items: Vec<syn::Item> = Vec::new();
+    let mut table_items: Vec<syn::Item> = Vec::new();
     let mut table_funcs = false;
     let mut summary = Vec::new();
     for (i, e) in spec.entries.iter().enumerate() {
@@ -531,9 +553,9 @@ fn module_from(
             summary.push((f.name.clone(), f.ops));
             if e.kind == EntryKind::Literal {
                 table_funcs |= !f.funcs.is_empty();
-                table_items.push(f.tokens);
+                table_items.push(f.item);
             } else {
-                items.push(f.tokens);
+                items.push(f.item);
             }
         }
     }
@@ -561,7 +583,7 @@ fn module_from(
         )
     };
     math_fns.extend(kernels);
-    let mut file_items = Vec::new();
+    let mut file_items: Vec<syn::Item> = Vec::new();
     if !math_fns.is_empty() {
         let math_doc = match backend {
             MathBackend::CrateFeatures => {
@@ -573,12 +595,12 @@ fn module_from(
                 )
             }
         };
-        file_items.push(quote! {
+        file_items.push(ast::item(quote! {
             #[doc = #math_doc]
             mod math {
                 #(#math_fns)*
             }
-        });
+        }));
     }
     file_items.extend(items);
     if !table_items.is_empty() {
@@ -587,24 +609,29 @@ fn module_from(
         } else {
             quote! {}
         };
-        file_items.push(quote! {
+        let mut table = ast::item(quote! {
             /// The table's formulas exactly as written, for the audit: they fail where the table
             /// fails (division by zero at the identity, half turns, ω = 0). Use the functions of
             /// the parent module instead.
             pub mod table {
                 #use_math
-                #(#table_items)*
             }
         });
-    }
-    let tokens = quote! { #(#file_items)* };
-    let file: syn::File = match syn::parse2(tokens) {
-        Ok(f) => f,
-        Err(e) => {
-            // Generated tokens always parse; if they do not, say so in code that fails loudly.
-            let msg = format!("quatspec-codegen produced tokens that do not parse: {e}");
-            syn::parse_quote! { compile_error!(#msg); }
+        if let syn::Item::Mod(syn::ItemMod {
+            content: Some((_, content)),
+            ..
+        }) = &mut table
+        {
+            content.extend(table_items);
         }
+        file_items.push(table);
+    }
+    // The functions are syn's trees already (`ast`): only the small parts around them were
+    // parsed from tokens.
+    let file = syn::File {
+        shebang: None,
+        attrs: Vec::new(),
+        items: file_items,
     };
     let body = prettyplease::unparse(&file);
     let header = format!(
