@@ -488,16 +488,38 @@ pub fn generate_module(
     selection: &Selection,
     provenance: &Provenance,
 ) -> Module {
-    let mut graphs = Vec::new();
-    module_from(
-        spec,
-        layout,
-        scalar,
-        backend,
-        selection,
-        provenance,
-        &mut graphs,
-    )
+    on_generator_stack(|| {
+        let mut graphs = Vec::new();
+        module_from(
+            spec,
+            layout,
+            scalar,
+            backend,
+            selection,
+            provenance,
+            &mut graphs,
+        )
+    })
+}
+
+/// The stack of the threads that generate code. The emitter, syn's tree and prettyplease
+/// recurse once per level of an expression written in place, and in a build script, which
+/// runs unoptimized, the emitter's frames alone take some 17 KB a level: a spawned thread's
+/// default 2 MiB held about 110 levels (a sum of 120 terms overflowed it) and the main thread's
+/// 8 MiB about 470. 64 MiB is reserved, not used: the pages a generation touches are.
+const GENERATOR_STACK: usize = 64 << 20;
+
+/// Runs `f` on a thread with [`GENERATOR_STACK`], or on this one if no thread can be made.
+fn on_generator_stack<T: Send>(f: impl Fn() -> T + Sync) -> T {
+    std::thread::scope(|s| {
+        match std::thread::Builder::new()
+            .stack_size(GENERATOR_STACK)
+            .spawn_scoped(s, &f)
+        {
+            Ok(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            Err(_) => f(),
+        }
+    })
 }
 
 /// [`generate_module`], with the expansions of the layout's entries by index, filled as they
@@ -659,8 +681,8 @@ pub fn module_file_name(layout: Layout, scalar: Scalar) -> String {
 
 /// All four modules of the `quatspec` crate, as (file name, text), in a fixed order.
 ///
-/// Each layout's two modules are generated on a thread of their own, from expansions they
-/// share; the layouts share nothing. The text does not depend on the threads: each module is
+/// Each layout's two modules are generated on a thread of their own (with
+/// [`GENERATOR_STACK`]), from expansions they share; the layouts share nothing. The text does not depend on the threads: each module is
 /// generated as it would be alone, and the results are put in the order of [`Layout::ALL`]
 /// and [`Scalar::ALL`].
 pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
@@ -689,13 +711,22 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
             .collect::<Vec<_>>()
     };
     std::thread::scope(|s| {
+        // A layout whose thread cannot be made is generated on this one, after the others.
         let threads: Vec<_> = Layout::ALL
             .iter()
-            .map(|&layout| s.spawn(move || layout_modules(layout)))
+            .map(|&layout| {
+                let thread = std::thread::Builder::new()
+                    .stack_size(GENERATOR_STACK)
+                    .spawn_scoped(s, move || layout_modules(layout));
+                (layout, thread.ok())
+            })
             .collect();
         threads
             .into_iter()
-            .flat_map(|t| t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .flat_map(|(layout, t)| match t {
+                Some(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                None => on_generator_stack(|| layout_modules(layout)),
+            })
             .collect()
     })
 }

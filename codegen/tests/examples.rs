@@ -457,6 +457,34 @@ fn first_difference(a: &str, b: &str) -> String {
 }
 
 #[test]
+fn a_long_expression_is_generated_on_threads_with_room_for_it() {
+    // 600 terms, each written in place: the emitter, syn's tree and prettyplease recurse once
+    // per term. On a spawned thread's default 2 MiB stack 120 terms overflowed it, which
+    // aborts the build script with no word of where.
+    let terms: Vec<String> = (2..602).map(|i| format!("a * {i}")).collect();
+    let text = format!(
+        "{}\n/// A long sum.\n#[row(1)]\npub fn sum_probe(a: Scalar) -> Scalar {{\n    {}\n}}\n",
+        quatspec_core::SPEC_SOURCE,
+        terms.join(" + ")
+    );
+    // The spec is parsed on a thread as large as the main one, as the build script parses it.
+    let parsed = std::thread::Builder::new()
+        .stack_size(8 << 20)
+        .spawn(move || {
+            let spec = parse_spec("long.qspec", &text).unwrap_or_else(|e| panic!("{e}"));
+            generate_crate(&spec)
+        })
+        .expect("spawn")
+        .join()
+        .unwrap_or_else(|p| panic!("generation {}", panic_text(p.as_ref())));
+    assert_eq!(parsed.len(), 4);
+    for (name, m) in &parsed {
+        assert!(m.text.contains("pub fn sum_probe("), "{name}");
+        assert!(m.text.contains("a * 601.0"), "{name}");
+    }
+}
+
+#[test]
 fn generating_the_project_spec_twice_gives_identical_text() {
     let parse = || quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
     let first = generate_crate(&parse());
