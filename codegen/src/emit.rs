@@ -1278,6 +1278,37 @@ impl Emitter<'_> {
         ast::binary(above_lo, op, width)
     }
 
+    /// `x.name()` for a float method of no arguments; `f64::name(x)` where x's type is not
+    /// written (`untyped`), which the method form leaves ambiguous.
+    fn float_method(&mut self, a: Id, name: &str, ops: &mut OpCount) -> Expr {
+        let untyped = self.untyped(self.resolve(a), 16);
+        let x = self.render(a, ops);
+        if untyped {
+            ast::call(ast::path(&[self.scalar.name(), name]), vec![x.0])
+        } else {
+            ast::method(self.wrap(x, ATOM), name, Vec::new())
+        }
+    }
+
+    /// Whether the code for `id` is formed of literals only, so that Rust does not know its
+    /// float type: a constant (`1.0 / 0.0`), or a branch's value that is such in both arms (a
+    /// `let t0 = if c { -0.5 } else { -2.0 };`), looked through `depth` branches at most.
+    fn untyped(&self, id: Id, depth: u32) -> bool {
+        if self.is_constant(id) {
+            return true;
+        }
+        match self.g.node(id) {
+            Node::Proj(b, i) if depth > 0 => match self.g.node(*b) {
+                Node::Branch { then, els, .. } => {
+                    let i = *i as usize;
+                    self.untyped(then[i], depth - 1) && self.untyped(els[i], depth - 1)
+                }
+                _ => false,
+            },
+            _ => false,
+        }
+    }
+
     fn render(&mut self, id: Id, ops: &mut OpCount) -> (Expr, u8) {
         let id = self.resolve(id);
         if let Some(name) = self.names.get(&id) {
@@ -1337,9 +1368,7 @@ impl Emitter<'_> {
             }
             Node::IsFinite(a) => {
                 ops.cmp += 1;
-                let x = self.render(a, ops);
-                let x = self.wrap(x, ATOM);
-                (ast::method(x, "is_finite", Vec::new()), ATOM)
+                (self.float_method(a, "is_finite", ops), ATOM)
             }
             Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
                 let (prec, op) = match node {
@@ -1369,9 +1398,7 @@ impl Emitter<'_> {
             // x == x and x != x, the tests for a number and for NaN, as `is_nan`.
             Node::Cmp(op @ (CmpOp::Eq | CmpOp::Ne), a, b) if a == b => {
                 ops.cmp += 1;
-                let x = self.render(a, ops);
-                let x = self.wrap(x, ATOM);
-                let is_nan = ast::method(x, "is_nan", Vec::new());
+                let is_nan = self.float_method(a, "is_nan", ops);
                 if op == CmpOp::Eq {
                     (ast::unary(UnOp::Not(Default::default()), is_nan), UNARY)
                 } else {

@@ -1028,6 +1028,43 @@ pub fn reread_probe(x: Scalar, y: Scalar, z: Scalar) -> Scalar {
 }
 
 #[test]
+fn a_float_method_of_literals_names_its_type() {
+    // `(1.0 / 0.0).is_finite()` and `t0.is_finite()` for `let t0 = if .. { -0.5 } else
+    // { -2.0 };` do not compile: the literals' float type is ambiguous there.
+    let probe = "
+/// A finiteness test of a constant the generator does not fold.
+#[row(1)]
+pub fn finite_constant_probe(a: Scalar) -> Scalar {
+    if is_finite(1 / 0) { a } else { -a }
+}
+
+/// A finiteness test of a branch of constants, and a NaN test of a parameter.
+#[row(1)]
+pub fn finite_branch_probe(a: Scalar) -> Scalar {
+    let c = if 1 < min_positive() { -0.5 } else { -2 };
+    if is_finite(c) && a == a { a } else { 2 * a }
+}
+";
+    let dir = scratch("typed_methods");
+    let spec = spec_with(&dir, "typed.qspec", probe);
+    for scalar in ["f32", "f64"] {
+        let src = emit_probes(
+            &dir,
+            scalar,
+            &spec,
+            "finite_constant_probe,finite_branch_probe",
+        );
+        assert!(
+            src.contains(&format!("{scalar}::is_finite(1.0 / 0.0)")),
+            "{src}"
+        );
+        assert!(src.contains(&format!("{scalar}::is_finite(t0)")), "{src}");
+        assert!(src.contains("!a.is_nan()"), "{src}");
+        compile(&dir, "probe.rs", "lib");
+    }
+}
+
+#[test]
 fn a_deep_chain_of_shared_values_is_emitted_promptly() {
     // Each binding uses the one before twice: 40 nodes, 2^40 paths. The generator's passes over
     // the graph visit each node once (a recursion through both operands took 5 s at 16 deep and
