@@ -284,8 +284,8 @@ mod tests {
     use super::*;
     use quote::quote;
 
-    /// The statement `let x = <e>;` parsed, against `e` built, compared by the text prettyplease
-    /// prints and by syn's own equality of trees (spans aside).
+    /// The expression `text` parsed, against `built`, compared by syn's own equality of trees
+    /// (spans aside) and by the text prettyplease prints for `let x = <e>;`.
     fn same_expr(built: Expr, text: proc_macro2::TokenStream) {
         let parsed: Expr = syn::parse2(text.clone()).unwrap_or_else(|e| panic!("{text}: {e}"));
         assert!(
