@@ -502,24 +502,12 @@ pub fn generate_module(
     })
 }
 
-/// The stack of the threads that generate code. The emitter, syn's tree and prettyplease
-/// recurse once per level of an expression written in place, and in a build script, which
-/// runs unoptimized, the emitter's frames alone take some 17 KB a level: a spawned thread's
-/// default 2 MiB held about 110 levels (a sum of 120 terms overflowed it) and the main thread's
-/// 8 MiB about 470. 64 MiB is reserved, not used: the pages a generation touches are.
-const GENERATOR_STACK: usize = 64 << 20;
+/// The stack of the threads that generate code ([`quatspec_core::stack`]).
+const GENERATOR_STACK: usize = quatspec_core::stack::STACK;
 
 /// Runs `f` on a thread with [`GENERATOR_STACK`], or on this one if no thread can be made.
 fn on_generator_stack<T: Send>(f: impl Fn() -> T + Sync) -> T {
-    std::thread::scope(|s| {
-        match std::thread::Builder::new()
-            .stack_size(GENERATOR_STACK)
-            .spawn_scoped(s, &f)
-        {
-            Ok(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-            Err(_) => f(),
-        }
-    })
+    quatspec_core::stack::on_big_stack(f)
 }
 
 /// [`generate_module`], with the expansions of the layout's entries by index, filled as they

@@ -14,6 +14,7 @@ pub mod model;
 pub mod rational;
 pub mod sema;
 pub mod sha256;
+pub mod stack;
 
 pub use error::{Pos, SpecError};
 pub use layout::Layout;

@@ -38,8 +38,100 @@ pub fn parse_spec_bytes(file: &str, bytes: &[u8]) -> Result<Spec> {
     }
 }
 
-/// Parses and checks a spec.
+/// The deepest nesting of brackets the spec may have: syn's parse recurses through each.
+pub const MAX_NESTING: usize = 256;
+
+/// The deepest an expression of the spec may be, counted in operations from its root (a sum of
+/// n terms is n deep): the check, the expansion, the emitter and prettyplease recurse through
+/// each level.
+pub const MAX_DEPTH: usize = 1000;
+
+/// Parses and checks a spec (on a thread with room for its recursion: [`crate::stack`]).
 pub fn parse_spec(file: &str, source: &str) -> Result<Spec> {
+    crate::stack::on_big_stack(|| parse_spec_here(file, source))
+}
+
+/// The line and column of the first bracket that opens deeper than [`MAX_NESTING`], outside
+/// comments, strings and character literals.
+fn too_deep_bracket(source: &str) -> Option<Pos> {
+    let chars: Vec<char> = source.chars().collect();
+    let (mut line, mut col, mut depth) = (1, 1, 0usize);
+    let mut i = 0;
+    let advance = |i: &mut usize, line: &mut usize, col: &mut usize| {
+        if chars.get(*i) == Some(&'\n') {
+            *line += 1;
+            *col = 1;
+        } else {
+            *col += 1;
+        }
+        *i += 1;
+    };
+    while i < chars.len() {
+        let (c, next) = (chars[i], chars.get(i + 1).copied());
+        match (c, next) {
+            ('/', Some('/')) => {
+                while i < chars.len() && chars[i] != '\n' {
+                    advance(&mut i, &mut line, &mut col);
+                }
+                continue;
+            }
+            ('/', Some('*')) => {
+                // Block comments nest in Rust.
+                let mut open = 0usize;
+                while i < chars.len() {
+                    match (chars[i], chars.get(i + 1).copied()) {
+                        ('/', Some('*')) => {
+                            open += 1;
+                            advance(&mut i, &mut line, &mut col);
+                        }
+                        ('*', Some('/')) => {
+                            open -= 1;
+                            advance(&mut i, &mut line, &mut col);
+                            if open == 0 {
+                                advance(&mut i, &mut line, &mut col);
+                                break;
+                            }
+                        }
+                        _ => {}
+                    }
+                    advance(&mut i, &mut line, &mut col);
+                }
+                continue;
+            }
+            ('"', _) => {
+                advance(&mut i, &mut line, &mut col);
+                while i < chars.len() && chars[i] != '"' {
+                    if chars[i] == '\\' {
+                        advance(&mut i, &mut line, &mut col);
+                    }
+                    advance(&mut i, &mut line, &mut col);
+                }
+            }
+            ('(' | '[' | '{', _) => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Some(Pos::new(line, col));
+                }
+            }
+            (')' | ']' | '}', _) => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        advance(&mut i, &mut line, &mut col);
+    }
+    None
+}
+
+fn parse_spec_here(file: &str, source: &str) -> Result<Spec> {
+    if let Some(pos) = too_deep_bracket(source) {
+        return Err(SpecError::new(
+            file,
+            pos,
+            format!(
+                "brackets nest more than {MAX_NESTING} deep here: the generator parses each level \
+                 by recursion; bind inner parts with `let`"
+            ),
+        ));
+    }
     if source.trim().is_empty() {
         return Err(SpecError::new(
             file,
@@ -774,6 +866,8 @@ struct Checker<'a> {
     locals: Vec<Local>,
     scope: Vec<(String, usize)>,
     calls: Vec<(usize, Pos)>,
+    /// How deep in an expression the check is ([`MAX_DEPTH`]).
+    depth: usize,
 }
 
 fn b(e: TExpr) -> Box<TExpr> {
@@ -788,6 +882,7 @@ impl<'a> Checker<'a> {
             locals: Vec::new(),
             scope: Vec::new(),
             calls: Vec::new(),
+            depth: 0,
         };
         for p in &sig.params {
             ck.bind(&p.name, p.ty);
@@ -944,6 +1039,23 @@ impl<'a> Checker<'a> {
     }
 
     fn expr(&mut self, e: &syn::Expr) -> Result<TExpr> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(err_at(
+                self.file,
+                e.span(),
+                format!(
+                    "this expression is more than {MAX_DEPTH} operations deep: the generator \
+                     recurses through each level; bind parts of it with `let`"
+                ),
+            ));
+        }
+        let out = self.expr_at(e);
+        self.depth -= 1;
+        out
+    }
+
+    fn expr_at(&mut self, e: &syn::Expr) -> Result<TExpr> {
         let pos = Pos::of(e.span());
         let mk = |ty, kind| TExpr { ty, pos, kind };
         match e {
