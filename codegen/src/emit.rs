@@ -2,19 +2,22 @@
 //!
 //! Nodes used more than once are bound with `let` once (the CSE); nodes used once are written in
 //! place. A branch becomes `let (..) = if c { .. } else { .. };` and the nodes only one of its
-//! arms needs are computed inside that arm, so untaken work is not done; a function whose
-//! result is a branch's values returns them from each arm (`if c { [..] } else { [..] }`).
+//! arms needs are computed inside that arm, so untaken work is not done; what both arms
+//! compute, and a branch that both may compute on some of their paths, is computed once before
+//! it (`region_nodes`), so that no branch is emitted twice. A function whose result is a
+//! branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
 use std::collections::hash_map::Entry;
 use std::collections::BTreeSet;
 use std::fmt;
+use std::rc::Rc;
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 use syn::{BinOp, Expr, Pat, UnOp};
 
 use quatspec_core::graph::{Graph, Id, Node};
-use quatspec_core::hash::FastMap;
+use quatspec_core::hash::{FastMap, FastSet};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{CmpOp, Func, Param, Type, TypeConst};
 use quatspec_core::rational::Rational;
@@ -335,6 +338,8 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         facts: FastMap::default(),
         constants: Constants::of(g, scalar),
         inputs_read: BTreeSet::new(),
+        enclosing: Vec::new(),
+        shared_below: FastMap::default(),
     };
     // Every component named first; once the body is emitted, those it reads are bound.
     em.destructure(params, layout, &|_| true);
@@ -367,6 +372,13 @@ struct Emitter<'g> {
     constants: Constants,
     /// The components of parameters (parameter, storage index) the code emitted so far reads.
     inputs_read: BTreeSet<(u16, u16)>,
+    /// The nodes of the regions enclosing the one being emitted, outermost first: where the
+    /// emission stops, as the walks of what arms read (`reached`) stop there.
+    enclosing: Vec<Rc<FastMap<Id, usize>>>,
+    /// Per branch, the branches that both its arms reach through any operand, whatever the
+    /// conditions and the regions: those a region may hoist for it (`region_nodes`), found
+    /// once.
+    shared_below: FastMap<Id, Rc<[Id]>>,
 }
 
 /// How the generated code writes a rational constant: whether it is negative (then written
@@ -566,8 +578,9 @@ impl Emitter<'_> {
 
     /// The nodes a region computing `roots` computes where the code runs now, in the order
     /// found: those the code reads, without entering branch arms, not past names bound or the
-    /// nodes of the enclosing regions (`outer`), and the nodes that both arms of one of its
-    /// branches compute.
+    /// nodes of the enclosing regions (`outer`), the nodes that both arms of one of its
+    /// branches compute, and the branches that both may compute (except for an `unlikely`
+    /// branch's arms).
     fn region_nodes(
         &mut self,
         roots: &[Id],
@@ -597,29 +610,36 @@ impl Emitter<'_> {
             let id = order_seen[k];
             k += 1;
             if let Node::Branch {
-                cond, then, els, ..
+                cond,
+                then,
+                els,
+                cold,
             } = self.g.node(id).clone()
             {
                 let a = self.in_arm(cond, true, |em| em.eager_reach(&then, &in_s, outer));
                 let b = self.in_arm(cond, false, |em| em.eager_reach(&els, &in_s, outer));
-                // With what they read here: the arms may read less of them (what their
-                // conditions decide), and a hoisted node is computed where they are not known.
-                let mut read: Vec<Id> = Vec::new();
-                for &c in a.intersection(&b) {
-                    if let Entry::Vacant(e) = in_s.entry(c) {
-                        e.insert(order_seen.len());
-                        order_seen.push(c);
-                        read.extend(self.reads(c));
-                    }
-                }
-                while let Some(c) = read.pop() {
-                    if self.bound(c) || is_outer(&c) {
-                        continue;
-                    }
-                    if let Entry::Vacant(e) = in_s.entry(c) {
-                        e.insert(order_seen.len());
-                        order_seen.push(c);
-                        read.extend(self.reads(c));
+                let both: Vec<Id> = a.intersection(&b).copied().collect();
+                self.hoist(&both, &mut in_s, &mut order_seen, outer);
+                // And a branch that both arms may compute somewhere, each in a nested arm at
+                // least: left there, it would be emitted in both arms, and a chain of such
+                // branches, each reading the one before, doubles the code at every step
+                // (`a_chain_of_branches_each_read_by_both_arms_is_emitted_once_each`). Hoisted,
+                // it is computed on the paths that do not need it too. One at a time, the last
+                // in the graph's order first (no other such branch reaches it): the branches
+                // that both arms reach only through it are then inside it. A branch the
+                // conditions here decide is left to the arms, which read its arm's values.
+                // Not for an `unlikely` branch: its arm runs out of line, and what the arm
+                // shares with the other stays there rather than run on the likely path.
+                let candidates = self.shared_below(id);
+                while !cold && !candidates.is_empty() {
+                    let deep_a =
+                        self.in_arm(cond, true, |em| em.branches_read(&then, &in_s, outer));
+                    let deep_b =
+                        self.in_arm(cond, false, |em| em.branches_read(&els, &in_s, outer));
+                    let shared = deep_a.intersection(&deep_b).copied().max();
+                    match shared {
+                        Some(c) => self.hoist(&[c], &mut in_s, &mut order_seen, outer),
+                        None => break,
                     }
                 }
             }
@@ -627,11 +647,43 @@ impl Emitter<'_> {
         (in_s, order_seen)
     }
 
+    /// Adds the nodes `hoisted` to a region (its nodes `in_s`, in the order found), with what
+    /// they read there: the arms they come from may read less of them (what their conditions
+    /// decide), and a hoisted node is computed where those conditions are not known.
+    fn hoist(
+        &self,
+        hoisted: &[Id],
+        in_s: &mut FastMap<Id, usize>,
+        order_seen: &mut Vec<Id>,
+        outer: &[&FastMap<Id, usize>],
+    ) {
+        let mut read: Vec<Id> = Vec::new();
+        for &c in hoisted {
+            if let Entry::Vacant(e) = in_s.entry(c) {
+                e.insert(order_seen.len());
+                order_seen.push(c);
+                read.extend(self.reads(c));
+            }
+        }
+        while let Some(c) = read.pop() {
+            if self.bound(c) || outer.iter().any(|m| m.contains_key(&c)) {
+                continue;
+            }
+            if let Entry::Vacant(e) = in_s.entry(c) {
+                e.insert(order_seen.len());
+                order_seen.push(c);
+                read.extend(self.reads(c));
+            }
+        }
+    }
+
     /// Emits the computation of `roots` given what is bound so far.
     fn region(&mut self, roots: &[Id]) -> (Vec<Stmt>, Vec<Expr>, OpCount) {
         let roots: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
         let roots = &roots[..];
-        let (mut in_s, mut order_seen) = self.region_nodes(roots, &[]);
+        let enclosing = self.enclosing.clone();
+        let outer: Vec<&FastMap<Id, usize>> = enclosing.iter().map(|m| &**m).collect();
+        let (mut in_s, mut order_seen) = self.region_nodes(roots, &outer);
         // The outputs of a branch this region computes are bound by its `let (..)` pattern, so
         // arms further on read them from there instead of computing the branch again.
         let mut arm_reads: Vec<(Id, BTreeSet<Id>)> = Vec::new();
@@ -640,8 +692,10 @@ impl Emitter<'_> {
                 cond, then, els, ..
             } = self.g.node(id).clone()
             {
-                let mut reads = self.in_arm(cond, true, |em| em.reached(&then, &[&in_s]));
-                reads.extend(self.in_arm(cond, false, |em| em.reached(&els, &[&in_s])));
+                let mut inner = outer.clone();
+                inner.push(&in_s);
+                let mut reads = self.in_arm(cond, true, |em| em.reached(&then, &inner));
+                reads.extend(self.in_arm(cond, false, |em| em.reached(&els, &inner)));
                 arm_reads.push((id, reads));
             }
         }
@@ -717,6 +771,7 @@ impl Emitter<'_> {
 
         let mut stmts = Vec::new();
         let mut ops = OpCount::default();
+        self.enclosing.push(Rc::new(in_s.clone()));
         for id in topo {
             let node = self.g.node(id).clone();
             match node {
@@ -788,6 +843,7 @@ impl Emitter<'_> {
                 }
             }
         }
+        self.enclosing.pop();
         let exprs = roots.iter().map(|&r| self.render(r, &mut ops).0).collect();
         (stmts, exprs, ops)
     }
@@ -1042,6 +1098,102 @@ impl Emitter<'_> {
             },
             _ => false,
         }
+    }
+
+    /// The branches that both arms of branch `b` reach through any operand, whatever the
+    /// conditions and the regions (`shared_below`).
+    fn shared_below(&mut self, b: Id) -> Rc<[Id]> {
+        if let Some(v) = self.shared_below.get(&b) {
+            return v.clone();
+        }
+        let v: Rc<[Id]> = match self.g.node(b) {
+            Node::Branch { then, els, .. } => {
+                let a = self.branches_reached(then, &|_| false);
+                let e = self.branches_reached(els, &|_| false);
+                a.intersection(&e).copied().collect()
+            }
+            _ => Rc::from(Vec::new()),
+        };
+        self.shared_below.insert(b, v.clone());
+        v
+    }
+
+    /// Branches that the code computing `roots` reads where it runs now, at any depth: each
+    /// node taken with what it reads (`reads`: a decided branch is its arm's value, a decided
+    /// condition reads nothing), and the arms of the branches found each with what its
+    /// condition tells, short of names bound and of the nodes of `region` and of the enclosing
+    /// regions (`outer`). Each node is taken once, in the first arm it is found in, where it
+    /// may read less than it does where it is emitted (which is that arm or a region around
+    /// it, where less is known): so every branch found is read, though not every branch read
+    /// is found, and the walk stays linear in the graph.
+    fn branches_read(
+        &mut self,
+        roots: &[Id],
+        region: &FastMap<Id, usize>,
+        outer: &[&FastMap<Id, usize>],
+    ) -> BTreeSet<Id> {
+        let mut seen: FastSet<Id> = FastSet::default();
+        let mut out = BTreeSet::new();
+        self.branches_read_into(roots, region, outer, &mut seen, &mut out);
+        out
+    }
+
+    fn branches_read_into(
+        &mut self,
+        roots: &[Id],
+        region: &FastMap<Id, usize>,
+        outer: &[&FastMap<Id, usize>],
+        seen: &mut FastSet<Id>,
+        out: &mut BTreeSet<Id>,
+    ) {
+        let mut found: Vec<Id> = Vec::new();
+        let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
+        while let Some(id) = stack.pop() {
+            if self.bound(id)
+                || region.contains_key(&id)
+                || outer.iter().any(|m| m.contains_key(&id))
+                || !seen.insert(id)
+            {
+                continue;
+            }
+            if matches!(self.g.node(id), Node::Branch { .. }) {
+                out.insert(id);
+                found.push(id);
+            }
+            stack.extend(self.reads(id));
+        }
+        for b in found {
+            if let Node::Branch {
+                cond, then, els, ..
+            } = self.g.node(b).clone()
+            {
+                self.in_arm(cond, true, |em| {
+                    em.branches_read_into(&then, region, outer, seen, out)
+                });
+                self.in_arm(cond, false, |em| {
+                    em.branches_read_into(&els, region, outer, seen, out)
+                });
+            }
+        }
+    }
+
+    /// The branches reached from `roots` through any operand and arm, not past the nodes
+    /// `stop` accepts.
+    fn branches_reached(&self, roots: &[Id], stop: &dyn Fn(Id) -> bool) -> BTreeSet<Id> {
+        let mut seen: FastSet<Id> = FastSet::default();
+        let mut out = BTreeSet::new();
+        let mut stack: Vec<Id> = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if stop(id) || !seen.insert(id) {
+                continue;
+            }
+            let node = self.g.node(id);
+            if matches!(node, Node::Branch { .. }) {
+                out.insert(id);
+            }
+            stack.extend(node.all_operands());
+        }
+        out
     }
 
     /// The nodes computed whenever `roots` are: reachable through eager operands, not bound

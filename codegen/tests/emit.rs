@@ -1065,6 +1065,64 @@ pub fn finite_branch_probe(a: Scalar) -> Scalar {
 }
 
 #[test]
+fn a_chain_of_branches_each_read_by_both_arms_is_emitted_once_each() {
+    // a_i reads a_(i-1) in its then arm and in an arm nested in its else arm. With each such
+    // branch left in the arms that read it, every level held two copies of the one before:
+    // 2^12 copies of a1 here, 2.4 MB of code, where 12 branches do.
+    let mut probe = String::from(
+        "
+/// A chain of branches, each read by both arms of the next.
+#[row(2)]
+pub fn chain_probe(x: Scalar) -> Scalar {
+    let a0 = x * x;
+",
+    );
+    for i in 1..=12 {
+        probe += &format!(
+            "    let a{i} = if x > {i} {{ a{j} * 2 }} else {{ if x < -{i} {{ a{j} + 1 }} else {{ x }} }};\n",
+            j = i - 1
+        );
+    }
+    probe += "    a12\n}\n";
+    let dir = scratch("branch_chain");
+    let spec = spec_with(&dir, "chain.qspec", &probe);
+    let src = emit_probes(&dir, "f64", &spec, "chain_probe");
+    let body = function_body(&src, "chain_probe");
+    for i in 1..=12 {
+        assert_eq!(
+            body.matches(&format!("if x > {i}.0 {{")).count(),
+            1,
+            "level {i}:\n{body}"
+        );
+    }
+    let main = r#"
+#[path = "probe.rs"]
+mod probe;
+
+fn reference(x: f64) -> f64 {
+    let mut a = x * x;
+    for i in 1..=12 {
+        let c = i as f64;
+        a = if x > c { a * 2.0 } else if x < -c { a + 1.0 } else { x };
+    }
+    a
+}
+
+fn main() {
+    for x in [-20.0, -12.5, -5.5, -1.5, -0.5, 0.0, 0.5, 1.5, 3.5, 11.5, 13.0, 1e10, f64::NAN] {
+        let (got, want) = (probe::chain_probe(x), reference(x));
+        assert!(got == want || (got.is_nan() && want.is_nan()), "x = {x}: {got} against {want}");
+    }
+    println!("ok");
+}
+"#;
+    assert_eq!(
+        build_and_run(&dir, main, "the chain of branches").trim(),
+        "ok"
+    );
+}
+
+#[test]
 fn a_deep_chain_of_shared_values_is_emitted_promptly() {
     // Each binding uses the one before twice: 40 nodes, 2^40 paths. The generator's passes over
     // the graph visit each node once (a recursion through both operands took 5 s at 16 deep and
