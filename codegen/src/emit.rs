@@ -4,7 +4,10 @@
 //! place. A branch becomes `let (..) = if c { .. } else { .. };` and the nodes only one of its
 //! arms needs are computed inside that arm, so untaken work is not done; what both arms
 //! compute, and a branch that both may compute on some of their paths, is computed once before
-//! it (`region_nodes`), so that no branch is emitted twice. A function whose result is a
+//! it (`region_nodes`), so that no branch is emitted twice, except in the out-of-line arm of an
+//! `unlikely` branch, which keeps what it shares with the likely one rather than put it on the
+//! likely path (so a chain of such branches still doubles its code per level). A function
+//! whose result is a
 //! branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
 use std::collections::hash_map::Entry;
@@ -338,7 +341,6 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         facts: FastMap::default(),
         constants: Constants::of(g, scalar),
         inputs_read: BTreeSet::new(),
-        enclosing: Vec::new(),
         shared_below: FastMap::default(),
     };
     // Every component named first; once the body is emitted, those it reads are bound.
@@ -372,9 +374,6 @@ struct Emitter<'g> {
     constants: Constants,
     /// The components of parameters (parameter, storage index) the code emitted so far reads.
     inputs_read: BTreeSet<(u16, u16)>,
-    /// The nodes of the regions enclosing the one being emitted, outermost first: where the
-    /// emission stops, as the walks of what arms read (`reached`) stop there.
-    enclosing: Vec<Rc<FastMap<Id, usize>>>,
     /// Per branch, the branches that both its arms reach through any operand, whatever the
     /// conditions and the regions: those a region may hoist for it (`region_nodes`), found
     /// once.
@@ -630,8 +629,14 @@ impl Emitter<'_> {
                 // conditions here decide is left to the arms, which read its arm's values.
                 // Not for an `unlikely` branch: its arm runs out of line, and what the arm
                 // shares with the other stays there rather than run on the likely path.
+                // Only where one of the branches both arms may reach is undecided here (the
+                // walks below find none where what is known decides them all).
                 let candidates = self.shared_below(id);
-                while !cold && !candidates.is_empty() {
+                let live = candidates.iter().any(|&c| self.known_branch(c).is_none());
+                if cold || !live {
+                    continue;
+                }
+                loop {
                     let deep_a =
                         self.in_arm(cond, true, |em| em.branches_read(&then, &in_s, outer));
                     let deep_b =
@@ -681,9 +686,7 @@ impl Emitter<'_> {
     fn region(&mut self, roots: &[Id]) -> (Vec<Stmt>, Vec<Expr>, OpCount) {
         let roots: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
         let roots = &roots[..];
-        let enclosing = self.enclosing.clone();
-        let outer: Vec<&FastMap<Id, usize>> = enclosing.iter().map(|m| &**m).collect();
-        let (mut in_s, mut order_seen) = self.region_nodes(roots, &outer);
+        let (mut in_s, mut order_seen) = self.region_nodes(roots, &[]);
         // The outputs of a branch this region computes are bound by its `let (..)` pattern, so
         // arms further on read them from there instead of computing the branch again.
         let mut arm_reads: Vec<(Id, BTreeSet<Id>)> = Vec::new();
@@ -692,10 +695,8 @@ impl Emitter<'_> {
                 cond, then, els, ..
             } = self.g.node(id).clone()
             {
-                let mut inner = outer.clone();
-                inner.push(&in_s);
-                let mut reads = self.in_arm(cond, true, |em| em.reached(&then, &inner));
-                reads.extend(self.in_arm(cond, false, |em| em.reached(&els, &inner)));
+                let mut reads = self.in_arm(cond, true, |em| em.reached(&then, &[&in_s]));
+                reads.extend(self.in_arm(cond, false, |em| em.reached(&els, &[&in_s])));
                 arm_reads.push((id, reads));
             }
         }
@@ -771,7 +772,6 @@ impl Emitter<'_> {
 
         let mut stmts = Vec::new();
         let mut ops = OpCount::default();
-        self.enclosing.push(Rc::new(in_s.clone()));
         for id in topo {
             let node = self.g.node(id).clone();
             match node {
@@ -843,7 +843,6 @@ impl Emitter<'_> {
                 }
             }
         }
-        self.enclosing.pop();
         let exprs = roots.iter().map(|&r| self.render(r, &mut ops).0).collect();
         (stmts, exprs, ops)
     }
