@@ -1148,11 +1148,7 @@ impl Emitter<'_> {
         let mut found: Vec<Id> = Vec::new();
         let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
         while let Some(id) = stack.pop() {
-            if self.bound(id)
-                || region.contains_key(&id)
-                || outer.iter().any(|m| m.contains_key(&id))
-                || !seen.insert(id)
-            {
+            if self.stops(id, region, outer) || !seen.insert(id) {
                 continue;
             }
             if matches!(self.g.node(id), Node::Branch { .. }) {
@@ -1195,6 +1191,12 @@ impl Emitter<'_> {
         out
     }
 
+    /// Whether a walk of a region stops at `id`: a name bound, or a node of the region
+    /// (`region`) or of those enclosing it (`outer`).
+    fn stops(&self, id: Id, region: &FastMap<Id, usize>, outer: &[&FastMap<Id, usize>]) -> bool {
+        self.bound(id) || region.contains_key(&id) || outer.iter().any(|m| m.contains_key(&id))
+    }
+
     /// The nodes computed whenever `roots` are: reachable through eager operands, not bound
     /// and not in `region` already.
     fn eager_reach(
@@ -1206,11 +1208,7 @@ impl Emitter<'_> {
         let mut seen = BTreeSet::new();
         let mut stack: Vec<Id> = roots.iter().map(|&r| self.resolve(r)).collect();
         while let Some(id) = stack.pop() {
-            if self.bound(id)
-                || region.contains_key(&id)
-                || outer.iter().any(|m| m.contains_key(&id))
-                || !seen.insert(id)
-            {
+            if self.stops(id, region, outer) || !seen.insert(id) {
                 continue;
             }
             stack.extend(self.reads(id));
