@@ -7,8 +7,7 @@
 //! it (`region_nodes`), so that no branch is emitted twice, except in the out-of-line arm of an
 //! `unlikely` branch, which keeps what it shares with the likely one rather than put it on the
 //! likely path (so a chain of such branches still doubles its code per level). A function
-//! whose result is a
-//! branch's values returns them from each arm (`if c { [..] } else { [..] }`).
+//! whose result is a branch's values returns them from each arm (`if c { [..] } else { [..] }`).
 
 use std::collections::hash_map::Entry;
 use std::collections::BTreeSet;
@@ -585,12 +584,11 @@ impl Emitter<'_> {
         roots: &[Id],
         outer: &[&FastMap<Id, usize>],
     ) -> (FastMap<Id, usize>, Vec<Id>) {
-        let is_outer = |id: &Id| outer.iter().any(|m| m.contains_key(id));
         let mut in_s: FastMap<Id, usize> = FastMap::default();
         let mut order_seen: Vec<Id> = Vec::new();
         let mut stack: Vec<Id> = roots.iter().rev().map(|&r| self.resolve(r)).collect();
         while let Some(id) = stack.pop() {
-            if self.bound(id) || in_s.contains_key(&id) || is_outer(&id) {
+            if self.stops(id, &in_s, outer) {
                 continue;
             }
             in_s.insert(id, order_seen.len());
@@ -1107,8 +1105,8 @@ impl Emitter<'_> {
         }
         let v: Rc<[Id]> = match self.g.node(b) {
             Node::Branch { then, els, .. } => {
-                let a = self.branches_reached(then, &|_| false);
-                let e = self.branches_reached(els, &|_| false);
+                let a = self.branches_reached(then);
+                let e = self.branches_reached(els);
                 a.intersection(&e).copied().collect()
             }
             _ => Rc::from(Vec::new()),
@@ -1172,14 +1170,13 @@ impl Emitter<'_> {
         }
     }
 
-    /// The branches reached from `roots` through any operand and arm, not past the nodes
-    /// `stop` accepts.
-    fn branches_reached(&self, roots: &[Id], stop: &dyn Fn(Id) -> bool) -> BTreeSet<Id> {
+    /// The branches reached from `roots` through any operand and arm.
+    fn branches_reached(&self, roots: &[Id]) -> BTreeSet<Id> {
         let mut seen: FastSet<Id> = FastSet::default();
         let mut out = BTreeSet::new();
         let mut stack: Vec<Id> = roots.to_vec();
         while let Some(id) = stack.pop() {
-            if stop(id) || !seen.insert(id) {
+            if !seen.insert(id) {
                 continue;
             }
             let node = self.g.node(id);

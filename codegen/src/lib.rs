@@ -82,7 +82,8 @@ impl Provenance {
     }
 }
 
-/// One generated function: its name, tokens and operation count.
+/// One generated function: its name, its syntax tree, its operation count and the float
+/// functions it calls.
 pub struct Function {
     pub name: String,
     pub item: syn::Item,
@@ -299,14 +300,10 @@ fn function_from(
             .iter()
             .map(|p| ast::var(&format_ident!("{}", p.name)))
             .collect();
-        let (guard_ops, guard_funcs) = (guard.ops, guard.funcs.clone());
+        let (ops, guard_funcs) = (guard.ops, guard.funcs.clone());
         let allow = negated_comparison_allow(guard.negated_comparison);
         let (gstmts, gexpr) = guard.into_single();
         let gexpr = gexpr.unwrap_or_else(|| ast::boolean(false));
-        let ops = OpCount {
-            cmp: guard_ops.cmp,
-            ..guard_ops
-        };
         let lines = vec![
             format!("Table row {}: `{}`, checked.", e.row.unwrap_or(0), e.name),
             String::new(),
@@ -488,7 +485,7 @@ pub fn generate_module(
     selection: &Selection,
     provenance: &Provenance,
 ) -> Module {
-    on_generator_stack(|| {
+    quatspec_core::stack::on_big_stack(|| {
         let mut graphs = Vec::new();
         module_from(
             spec,
@@ -500,14 +497,6 @@ pub fn generate_module(
             &mut graphs,
         )
     })
-}
-
-/// The stack of the threads that generate code ([`quatspec_core::stack`]).
-const GENERATOR_STACK: usize = quatspec_core::stack::STACK;
-
-/// Runs `f` on a thread with [`GENERATOR_STACK`], or on this one if no thread can be made.
-fn on_generator_stack<T: Send>(f: impl Fn() -> T + Sync) -> T {
-    quatspec_core::stack::on_big_stack(f)
 }
 
 /// [`generate_module`], with the expansions of the layout's entries by index, filled as they
@@ -683,7 +672,7 @@ pub fn module_file_name(layout: Layout, scalar: Scalar) -> String {
 /// All four modules of the `quatspec` crate, as (file name, text), in a fixed order.
 ///
 /// Each layout's two modules are generated on a thread of their own (with
-/// [`GENERATOR_STACK`]), from expansions they share; the layouts share nothing. The text does not depend on the threads: each module is
+/// [`quatspec_core::stack::STACK`]), from expansions they share; the layouts share nothing. The text does not depend on the threads: each module is
 /// generated as it would be alone, and the results are put in the order of [`Layout::ALL`]
 /// and [`Scalar::ALL`].
 pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
@@ -717,7 +706,7 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
             .iter()
             .map(|&layout| {
                 let thread = std::thread::Builder::new()
-                    .stack_size(GENERATOR_STACK)
+                    .stack_size(quatspec_core::stack::STACK)
                     .spawn_scoped(s, move || layout_modules(layout));
                 (layout, thread.ok())
             })
@@ -726,7 +715,7 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
             .into_iter()
             .flat_map(|(layout, t)| match t {
                 Some(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                None => on_generator_stack(|| layout_modules(layout)),
+                None => quatspec_core::stack::on_big_stack(|| layout_modules(layout)),
             })
             .collect()
     })

@@ -467,16 +467,8 @@ fn a_long_expression_is_generated_on_threads_with_room_for_it() {
         quatspec_core::SPEC_SOURCE,
         terms.join(" + ")
     );
-    // The spec is parsed on a thread as large as the main one, as the build script parses it.
-    let parsed = std::thread::Builder::new()
-        .stack_size(8 << 20)
-        .spawn(move || {
-            let spec = parse_spec("long.qspec", &text).unwrap_or_else(|e| panic!("{e}"));
-            generate_crate(&spec)
-        })
-        .expect("spawn")
-        .join()
-        .unwrap_or_else(|p| panic!("generation {}", panic_text(p.as_ref())));
+    let spec = parse_spec("long.qspec", &text).unwrap_or_else(|e| panic!("{e}"));
+    let parsed = generate_crate(&spec);
     assert_eq!(parsed.len(), 4);
     for (name, m) in &parsed {
         assert!(m.text.contains("pub fn sum_probe("), "{name}");
