@@ -547,8 +547,15 @@ struct Doc<'a> {
     out: String,
 }
 
-/// Renders `CONVENTIONS.md` from the spec and, if given, the audit report.
+/// Renders `CONVENTIONS.md` from the spec and, if given, the audit report. The rendering and
+/// the generation of each function for its operation count recurse once per level of an
+/// expression, so they run on a thread with room for it ([`quatspec_core::stack`]): on the
+/// main thread's 8 MiB, a sum of 990 terms (within the spec's limits) overflowed it.
 pub fn conventions(spec: &Spec, audit: Option<&Audit>) -> String {
+    quatspec_core::stack::on_big_stack(|| conventions_here(spec, audit))
+}
+
+fn conventions_here(spec: &Spec, audit: Option<&Audit>) -> String {
     let mut d = Doc {
         spec,
         audit,

@@ -473,14 +473,13 @@ impl<'a> EntryRenderer<'a> {
                 s,
                 x: v,
             } => {
-                if let Some(sq) = self.square(s, v) {
+                // Each operand rendered once: rendering them again for the product took time
+                // doubling with every level of nesting (a Horner form 40 deep ran for minutes).
+                let (rs, rv) = (self.expr(s), self.expr(v));
+                if let Some(sq) = self.square(s, v, &rs, &rv) {
                     return sq;
                 }
-                let (a, b) = if *scalar_left {
-                    (self.expr(s), self.expr(v))
-                } else {
-                    (self.expr(v), self.expr(s))
-                };
+                let (a, b) = if *scalar_left { (rs, rv) } else { (rv, rs) };
                 self.juxtapose(a, b)
             }
             TKind::Product(a, b) => self.juxtapose(self.expr(a), self.expr(b)),
@@ -654,12 +653,12 @@ impl<'a> EntryRenderer<'a> {
         }
     }
 
-    /// `x * x` of one scalar as `x^2` (and `\cos^2(..)`).
-    fn square(&self, a: &TExpr, b: &TExpr) -> Option<R> {
+    /// `x * x` of one scalar as `x^2` (and `\cos^2(..)`), from the operands `a`, `b` and their
+    /// renderings `ra`, `rb`.
+    fn square(&self, a: &TExpr, b: &TExpr, ra: &R, rb: &R) -> Option<R> {
         if a.ty != Type::Scalar || b.ty != Type::Scalar {
             return None;
         }
-        let (ra, rb) = (self.expr(a), self.expr(b));
         if ra.s != rb.s {
             return None;
         }
@@ -672,7 +671,7 @@ impl<'a> EntryRenderer<'a> {
             return None;
         }
         Some(R {
-            s: format!("{}^2", base(ra)),
+            s: format!("{}^2", base(ra.clone())),
             prec: POST,
             neg: false,
         })

@@ -208,3 +208,41 @@ fn doc_renders_for_other_specs() {
         }
     }
 }
+
+/// The project's spec with one more public entry, `probe`, whose body is `body`.
+fn spec_with_probe(body: &str) -> quatspec_core::Spec {
+    let text = format!(
+        "{}\n/// A probe.\n#[row(1)]\npub fn probe(a: Scalar) -> Scalar {{\n    {body}\n}}\n",
+        quatspec_core::SPEC_SOURCE
+    );
+    quatspec_core::parse_spec("probe.qspec", &text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_long_sum_is_rendered_on_a_thread_with_room_for_it() {
+    // 988 terms, within the spec's limit of 1,000 levels; on this test's thread (2 MiB) and on
+    // `quatspec-gen`'s main thread (8 MiB) the rendering and the operation count overflowed it.
+    let terms: Vec<String> = (2..990).map(|i| format!("a * {i}")).collect();
+    let doc = conventions(&spec_with_probe(&terms.join(" + ")), None);
+    assert!(doc.contains(r"+ a \cdot 989`"), "the last term is rendered");
+}
+
+#[test]
+fn a_deep_formula_is_rendered_in_time_linear_in_its_depth() {
+    // A Horner form 64 deep: the rendering of a product rendered both factors twice, so its
+    // time doubled with every level (40 levels ran for minutes); now it takes a fraction of
+    // a second. The bound below is a hundred times that, not a measurement of speed.
+    let mut e = String::from("a");
+    for _ in 0..64 {
+        e = format!("({e} * a + 1)");
+    }
+    let spec = spec_with_probe(&e);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(conventions(&spec, None));
+    });
+    let doc = rx
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("rendering a 64-deep Horner form took over a minute");
+    assert!(doc.contains("`probe`"));
+}
