@@ -276,6 +276,7 @@ fn parse_spec_here(file: &str, source: &str) -> Result<Spec> {
     }
     check_cycles(file, &entries, &calls)?;
     check_expansion_size(file, &entries, &calls)?;
+    check_inlined_depth(file, &entries, &calls)?;
     Ok(Spec {
         file: file.to_string(),
         source: source.to_string(),
@@ -855,6 +856,96 @@ fn check_expansion_size(file: &str, entries: &[Entry], calls: &[Vec<(usize, Pos)
                     e.name
                 ),
             ));
+        }
+    }
+    Ok(())
+}
+
+/// The deepest an entry may be with every call expanded in place and every `let` written where
+/// it is used, counted as [`MAX_DEPTH`] counts (an upper bound of the depth of the expression
+/// the generator builds): the expansion, the emitter and prettyplease recurse through each
+/// level. A chain of 20,000 entries, each calling the one before, overflowed the generator's
+/// 64 MiB stack; 3,000 did not.
+pub const MAX_INLINED_DEPTH: usize = 2000;
+
+/// The depth of `e` with the entries it calls (`entry_depth`, their bodies' depths with their
+/// parameters at depth 0) and its locals (`local_depth`, by slot) written in place.
+fn inlined_depth(e: &TExpr, entry_depth: &[usize], local_depth: &mut [usize]) -> usize {
+    match &e.kind {
+        TKind::Num(_) => 1,
+        TKind::Local(slot) => local_depth.get(*slot).copied().unwrap_or(0),
+        TKind::Let(pat, value, body) => {
+            let d = inlined_depth(value, entry_depth, local_depth);
+            match pat {
+                LetPat::Bind(slot) => set_depth(local_depth, *slot, d),
+                LetPat::Parts(a, b) => {
+                    set_depth(local_depth, *a, d + 1);
+                    set_depth(local_depth, *b, d + 1);
+                }
+            }
+            inlined_depth(body, entry_depth, local_depth)
+        }
+        TKind::Call(j, args) => {
+            let args = args
+                .iter()
+                .map(|a| inlined_depth(a, entry_depth, local_depth))
+                .max()
+                .unwrap_or(0);
+            1 + args + entry_depth.get(*j).copied().unwrap_or(0)
+        }
+        _ => {
+            1 + e
+                .children()
+                .into_iter()
+                .map(|c| inlined_depth(c, entry_depth, local_depth))
+                .max()
+                .unwrap_or(0)
+        }
+    }
+}
+
+fn set_depth(local_depth: &mut [usize], slot: usize, d: usize) {
+    if let Some(x) = local_depth.get_mut(slot) {
+        *x = d;
+    }
+}
+
+/// Rejects entries deeper than [`MAX_INLINED_DEPTH`] with their calls and `let`s in place,
+/// at the first such entry, callees before callers (taken in an order that needs no recursion
+/// through the calls, which can chain as long as the spec is).
+fn check_inlined_depth(file: &str, entries: &[Entry], calls: &[Vec<(usize, Pos)>]) -> Result<()> {
+    // Kahn's order over the call graph (a DAG: cycles were rejected), callees first.
+    let n = entries.len();
+    let mut pending: Vec<usize> = calls.iter().map(|c| c.len()).collect();
+    let mut callers: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, c) in calls.iter().enumerate() {
+        for &(j, _) in c {
+            callers[j].push(i);
+        }
+    }
+    let mut ready: Vec<usize> = (0..n).rev().filter(|&i| pending[i] == 0).collect();
+    let mut depth = vec![0usize; n];
+    while let Some(i) = ready.pop() {
+        let e = &entries[i];
+        let mut local_depth = vec![0usize; e.locals.len()];
+        depth[i] = inlined_depth(&e.body, &depth, &mut local_depth);
+        if depth[i] > MAX_INLINED_DEPTH {
+            return Err(SpecError::new(
+                file,
+                e.pos,
+                format!(
+                    "`{}` is more than {MAX_INLINED_DEPTH} operations deep with the entries it calls \
+                     expanded in place: the generator recurses through each level; compute less \
+                     in one chain of calls",
+                    e.name
+                ),
+            ));
+        }
+        for &k in &callers[i] {
+            pending[k] -= 1;
+            if pending[k] == 0 {
+                ready.push(k);
+            }
         }
     }
     Ok(())
