@@ -935,8 +935,8 @@ fn check_inlined_depth(file: &str, entries: &[Entry], calls: &[Vec<(usize, Pos)>
                 e.pos,
                 format!(
                     "`{}` is more than {MAX_INLINED_DEPTH} operations deep with the entries it calls \
-                     expanded in place: the generator recurses through each level; compute less \
-                     in one chain of calls",
+                     and its `let`s written in place: the generator recurses through each level; \
+                     compute less in one chain of calls and `let`s",
                     e.name
                 ),
             ));
