@@ -981,6 +981,14 @@ impl Emitter<'_> {
         if let Node::BoolConst(v) = self.g.node(cond) {
             return Some(*v);
         }
+        // A comparison of constants whose values the generator knows in this scalar type, such
+        // as `eps() > 1e-10`: the graph, shared by both types, keeps it, and each type's code
+        // takes its own arm (a formula chosen by type).
+        if let Node::Cmp(op, a, b) = self.g.node(cond) {
+            if let (Some(x), Some(y)) = (self.constant_value(*a), self.constant_value(*b)) {
+                return Some(op.apply(x, y));
+            }
+        }
         if self.facts.is_empty() || depth == 0 {
             return None;
         }

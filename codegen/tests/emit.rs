@@ -1041,7 +1041,7 @@ pub fn finite_constant_probe(a: Scalar) -> Scalar {
 /// A finiteness test of a branch of constants, and a NaN test of a parameter.
 #[row(1)]
 pub fn finite_branch_probe(a: Scalar) -> Scalar {
-    let c = if 1 < min_positive() { -0.5 } else { -2 };
+    let c = if a < min_positive() { -0.5 } else { -2 };
     if is_finite(c) && a == a { a } else { 2 * a }
 }
 ";
@@ -1200,4 +1200,38 @@ pub fn deep_hoisted_probe(x: Scalar, y: Scalar) -> Scalar {{
         "quatspec-gen emit failed on the deep chains"
     );
     compile(&dir, "deep.rs", "lib");
+}
+
+#[test]
+fn a_comparison_of_the_types_constants_is_decided_for_each_type() {
+    // The graph is shared by both types; each type's code takes the arm its constants choose,
+    // and counts only that arm's operations.
+    let probe = "
+/// A formula chosen by type.
+#[row(1)]
+pub fn type_choice_probe(a: Scalar) -> Scalar {
+    if eps() > 1 / 1000000000 { a * 3 } else { a * a * 5 }
+}
+";
+    let dir = scratch("type_choice");
+    let spec = spec_with(&dir, "choice.qspec", probe);
+    for (scalar, taken, other, ops) in [
+        ("f32", "a * 3.0", "5.0", "Operations after CSE: 1 (1 mul)"),
+        (
+            "f64",
+            "a * a * 5.0",
+            "3.0",
+            "Operations after CSE: 2 (2 mul)",
+        ),
+    ] {
+        let src = emit_probes(&dir, scalar, &spec, "type_choice_probe");
+        let body = function_body(&src, "type_choice_probe");
+        assert!(body.contains(taken), "{scalar}: {body}");
+        assert!(
+            !body.contains(other) && !body.contains("if "),
+            "{scalar}: {body}"
+        );
+        assert!(src.contains(ops), "{scalar}: {src}");
+        compile(&dir, "probe.rs", "lib");
+    }
 }
