@@ -534,3 +534,21 @@ fn log_pow_rotation_vector_and_inverse_at_the_ends_of_the_range() {
     extremes!(f64, s, pow2(-1074), 1023);
     extremes!(f32, s32, pow2(-149), 127);
 }
+
+/// At h = 0 the step is q itself for every finite ω, also where ‖ω‖ is beyond the largest
+/// finite number (hω = 0 picks the series arm); an infinite component gives NaN (0 · ∞).
+#[test]
+fn step_and_integrate_at_h_zero_are_q_for_every_finite_omega() {
+    let q = [0.6, 0.0, 0.8, 0.0];
+    for omega in [
+        [0.0; 3],
+        [1.0, -2.0, 3.0],
+        [f64::MAX, f64::MAX, 0.0],
+        [1e300, -1e300, 1e300],
+    ] {
+        assert_eq!(s::step(q, omega, 0.0), q, "step, ω = {omega:?}");
+        assert_eq!(s::integrate(q, omega, 0.0), q, "integrate, ω = {omega:?}");
+    }
+    assert!(has_nan(&s::step(q, [INF, 0.0, 0.0], 0.0)));
+    assert!(has_nan(&s::integrate(q, [INF, 0.0, 0.0], 0.0)));
+}
