@@ -989,7 +989,9 @@ impl Emitter<'_> {
                 return Some(op.apply(x, y));
             }
         }
-        if self.facts.is_empty() || depth == 0 {
+        // `!`, `&` and `|` are looked through with no facts too: their operands may be
+        // comparisons decided by type (`!single_precision()`, `single_precision() && x > 0`).
+        if depth == 0 {
             return None;
         }
         let known = |a: Id| self.known_within(a, depth - 1);

@@ -624,11 +624,9 @@ impl<'a> EntryRenderer<'a> {
     fn sum(&self, a: R, op: &str, b: R) -> R {
         let neg = a.neg;
         let left = at(a, SUM, true);
-        let right = if op == "-" {
-            at(b, OPER, false)
-        } else {
-            at(b, SUM, false)
-        };
+        // A sum on the right keeps its parentheses after `+` too: the code adds in the order
+        // written, and c + ((1 - c) - h) is not (c + (1 - c)) - h in floating point.
+        let right = at(b, OPER, false);
         R {
             s: format!("{left} {op} {right}"),
             prec: SUM,

@@ -1215,6 +1215,62 @@ pub fn type_choice_probe(a: Scalar) -> Scalar {
 ";
     let dir = scratch("type_choice");
     let spec = spec_with(&dir, "choice.qspec", probe);
+    // Through `!`, `&&` and `||`, at the top of a body and in a checked guard as well (found in
+    // review: these were left as `!true` and `false & (a > 0.0)`, arms and operations of the
+    // other type included, and clippy rejects `!true`).
+    let logic = "
+/// `&&` of a decision by type.
+#[row(1)]
+pub fn and_probe(a: Scalar) -> Scalar {
+    if eps() > 1 / 1000000000 && a > 0 { sqrt(a) * a * 5 } else { a * 3 }
+}
+
+/// `!` of a decision by type.
+#[row(1)]
+pub fn not_probe(a: Scalar) -> Scalar {
+    if !(eps() > 1 / 1000000000) { a * a * 7 } else { a * 3 }
+}
+
+/// A checked variant whose guard holds a decision by type.
+#[row(1)]
+#[checked(try_guard_probe, !(eps() > 1 / 1000000000) && a > 0)]
+pub fn guard_probe(a: Scalar) -> Scalar {
+    a * 3
+}
+";
+    let logic_spec = spec_with(&dir, "logic.qspec", logic);
+    for (scalar, and_body, not_body, guard_body) in [
+        ("f32", "if a > 0.0 {", "a * 3.0", "if false {"),
+        ("f64", "a * 3.0", "a * a * 7.0", "if a > 0.0 {"),
+    ] {
+        let src = emit_probes(
+            &dir,
+            scalar,
+            &logic_spec,
+            "and_probe,not_probe,guard_probe,try_guard_probe",
+        );
+        for (function, want) in [
+            ("and_probe", and_body),
+            ("not_probe", not_body),
+            ("try_guard_probe", guard_body),
+        ] {
+            let body = function_body(&src, function);
+            assert!(body.contains(want), "{scalar} {function}: {body}");
+            assert!(
+                !body.contains("true") && !body.contains("EPSILON"),
+                "{scalar} {function}: {body}"
+            );
+        }
+        for function in ["and_probe", "not_probe"] {
+            let body = function_body(&src, function);
+            assert!(!body.contains("false"), "{scalar} {function}: {body}");
+        }
+        assert!(!function_body(&src, "not_probe").contains("if "), "{src}");
+        if scalar == "f64" {
+            assert!(!function_body(&src, "and_probe").contains("if "), "{src}");
+        }
+        compile(&dir, "probe.rs", "lib");
+    }
     for (scalar, taken, other, ops) in [
         ("f32", "a * 3.0", "5.0", "Operations after CSE: 1 (1 mul)"),
         (
