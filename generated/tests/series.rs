@@ -53,10 +53,15 @@ fn div_small_int(a: Dd, d: f64) -> Dd {
 /// cos √u and sin √u / √u for 0 <= u <= 1 (u in double-double), to about 2^-100: their series
 /// to u^20.
 fn cos_sinc_of_square(u: Dd) -> (Dd, Dd) {
+    cos_sinc_series(u, 20)
+}
+
+/// The series of cos √u and sin √u / √u to u^terms.
+fn cos_sinc_series(u: Dd, terms: usize) -> (Dd, Dd) {
     let neg = Dd(-u.0, -u.1);
     let (mut c, mut sc) = (Dd(1.0, 0.0), Dd(1.0, 0.0));
     let (mut ct, mut st) = (Dd(1.0, 0.0), Dd(1.0, 0.0));
-    for k in 1..=20 {
+    for k in 1..=terms {
         ct = div_small_int(mul(ct, neg), ((2 * k - 1) * (2 * k)) as f64);
         st = div_small_int(mul(st, neg), ((2 * k) * (2 * k + 1)) as f64);
         c = add(c, ct);
@@ -303,14 +308,5 @@ fn step_from_the_identity_is_the_rotation_by_h_omega() {
 
 /// `cos_sinc_of_square` for 0 <= u <= 4: the series to u^30.
 fn cos_sinc_of_square_wide(u: Dd) -> (Dd, Dd) {
-    let neg = Dd(-u.0, -u.1);
-    let (mut c, mut sc) = (Dd(1.0, 0.0), Dd(1.0, 0.0));
-    let (mut ct, mut st) = (Dd(1.0, 0.0), Dd(1.0, 0.0));
-    for k in 1..=30 {
-        ct = div_small_int(mul(ct, neg), ((2 * k - 1) * (2 * k)) as f64);
-        st = div_small_int(mul(st, neg), ((2 * k) * (2 * k + 1)) as f64);
-        c = add(c, ct);
-        sc = add(sc, st);
-    }
-    (c, sc)
+    cos_sinc_series(u, 30)
 }
