@@ -552,3 +552,39 @@ fn step_and_integrate_at_h_zero_are_q_for_every_finite_omega() {
     assert!(has_nan(&s::step(q, [INF, 0.0, 0.0], 0.0)));
     assert!(has_nan(&s::integrate(q, [INF, 0.0, 0.0], 0.0)));
 }
+
+/// exp's result is finite where e^s alone overflows but e^s cos ‖v‖ and e^s sin ‖v‖ do not: for
+/// s just above ln(largest float), 709.78, against e^(s + ln cos ‖v‖) and e^(s + ln sin ‖v‖),
+/// whose relative error is that of exp at 710 (its condition number |s|: 710 · 2^-53 = 8e-14
+/// for the rounding of the shifted argument), so within 1e-12 relative.
+#[test]
+fn exp_is_finite_where_e_to_the_s_alone_overflows() {
+    // ‖v‖ = 1: e^s sin 1 is finite up to s = 709.95.
+    for s0 in [709.8, 709.9, 709.95] {
+        let q = s::exp([s0, 1.0, 0.0, 0.0]);
+        let want = [(s0 + 1f64.cos().ln()).exp(), (s0 + 1f64.sin().ln()).exp()];
+        for (got, want) in [(q[0], want[0]), (q[1], want[1])] {
+            assert!(got.is_finite() && want.is_finite(), "s = {s0}: {q:?}");
+            assert!(
+                (got - want).abs() <= 1e-12 * want,
+                "s = {s0}: {got:e} against {want:e}"
+            );
+        }
+        assert_eq!([q[2], q[3]], [0.0, 0.0], "s = {s0}");
+    }
+    // The arm beyond ‖v‖ = 1: e^711 cos 1.5 = 4.3e307, where e^711 sin 1.5 is beyond the
+    // largest float.
+    let q = s::exp([711.0, 1.5, 0.0, 0.0]);
+    let want = (711.0 + 1.5f64.cos().ln()).exp();
+    assert!((q[0] - want).abs() <= 1e-12 * want, "‖v‖ = 1.5: {q:?}");
+    assert_eq!(q[1], INF);
+    let q = s32::exp([88.9, 1.0, 0.0, 0.0]);
+    let want = (88.9f64 + 1f64.cos().ln()).exp();
+    // f32: 89 · 2^-24 = 5.3e-6 from the argument, within 1e-5.
+    assert!(
+        q[0].is_finite() && (f64::from(q[0]) - want).abs() <= 1e-5 * want,
+        "{q:?}"
+    );
+    // Where the result is infinite, it is: e^800 cos 1.
+    assert_eq!(s::exp([800.0, 1.0, 0.0, 0.0])[0], INF);
+}
