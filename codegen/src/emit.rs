@@ -765,7 +765,32 @@ impl Emitter<'_> {
                     }
                 }
             }
-            topo.sort_by_key(|id| levels[id]);
+            // Work that no node of a higher level waits for goes after the calls, not before
+            // them: in front of a call it only lengthens what is live across it, and the
+            // compiler spills it there even where the call sits in a branch not taken (log's
+            // atan, on the way to the output only, was computed before the branch of its ln
+            // call, and its terms were stored around that branch: BENCHMARKS.md, 42). A node
+            // feeds a higher level where one of its users is at a higher level or feeds one.
+            let max_level = levels.values().copied().max().unwrap_or(0);
+            let mut feeds_higher: FastSet<Id> = FastSet::default();
+            for &id in topo.iter().rev() {
+                let level = levels[&id];
+                let above = feeds_higher.contains(&id);
+                for o in self.scheduled_operands(id, &extra) {
+                    if levels.get(&o).is_some_and(|&l| l < level) || above {
+                        feeds_higher.insert(o);
+                    }
+                }
+            }
+            let key = |id: &Id| {
+                let level = levels[id];
+                if level < max_level && !feeds_higher.contains(id) {
+                    max_level + 1
+                } else {
+                    level
+                }
+            };
+            topo.sort_by_key(key);
         }
 
         let mut stmts = Vec::new();

@@ -559,7 +559,8 @@ fn identifiers(line: &str) -> Vec<&str> {
         .collect()
 }
 
-/// Work that waits for no library call is emitted before the first call: every float register
+/// Work that waits for no library call, and that a call's result waits for, is emitted before the
+/// first call (work no call's result waits for comes after the calls: the test above): every float register
 /// is caller-saved, so the compiler keeps code on its side of a call, and from_rotation_vector's
 /// n + z written in the expression after the sincos was added after it, on the way to the
 /// division (BENCHMARKS.md, 26). Checked on f64 bodies (the f32 ones end in lane forms) without
@@ -569,6 +570,63 @@ fn identifiers(line: &str) -> Vec<&str> {
 /// the emitter sorts it: its work cannot move before the branch, so a call before the `if` does
 /// not count in the arm (exp calls exp(s) before the branch whose arms take the square root,
 /// 28; with the call in each arm after the root it measured the same, 13.1-13.2 ns).
+/// Work that no call's result waits for is emitted after the calls, not before them: before a
+/// call it is live across it, and the compiler stored log's atan terms around the branch of its
+/// ln call even where that branch was not taken (BENCHMARKS.md, 42). Work the call's arm reads
+/// stays before it, and work after the call that reads an earlier value keeps that value bound
+/// before the call (`work_that_waits_for_no_call_comes_before_the_first`).
+#[test]
+fn work_that_no_call_waits_for_comes_after_the_branch_of_a_call() {
+    let probe = "
+/// A call in one arm of a branch, work it reads, and work only the output waits for.
+#[row(1)]
+pub fn call_order_probe(a: Scalar, b: Scalar) -> Quat {
+    let f = b * b + a;
+    let l = if a * a < 1 { a } else { ln(f) };
+    let r = sqrt(b) * b + b;
+    (l, [r, r * b, a])
+}
+";
+    let dir = scratch("call_after");
+    let spec = spec_with(&dir, "call_after.qspec", probe);
+    let src = emit_probes(&dir, "f64", &spec, "call_order_probe");
+    let body = function_body(&src, "call_order_probe");
+    let at = |what: &str| {
+        body.find(what)
+            .unwrap_or_else(|| panic!("no `{what}` in:\n{body}"))
+    };
+    assert!(
+        at("b * b + a") < at("math::ln("),
+        "what the call's arm reads comes before it:\n{body}"
+    );
+    assert!(
+        at("math::ln(") < at("math::sqrt("),
+        "work no call waits for comes after the branch of the call:\n{body}"
+    );
+    // The project's log: its angle (from the square root of |v|², on to the output only) after
+    // the branch of ln, in the hot path of each scalar type.
+    for scalar in ["f64", "f32"] {
+        let src = emit(
+            &dir,
+            &format!("log_{scalar}.rs"),
+            &["--layout", "sv", "--scalar", scalar, "--functions", "log"],
+        );
+        let body = function_body(&src, "log");
+        // The arm of the function's own `if` on the safe range, after the out-of-line one.
+        let hot = &body[body.rfind("\n    } else {\n").unwrap_or(0)..];
+        let ln = hot
+            .find("math::ln(")
+            .unwrap_or_else(|| panic!("no ln in:\n{hot}"));
+        let sqrt = hot
+            .find("math::sqrt(")
+            .unwrap_or_else(|| panic!("no sqrt in:\n{hot}"));
+        assert!(
+            ln < sqrt,
+            "log {scalar}: the angle before the branch of ln:\n{hot}"
+        );
+    }
+}
+
 #[test]
 fn work_that_waits_for_no_call_comes_before_the_first() {
     let dir = scratch("call_order");
