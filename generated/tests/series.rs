@@ -1,6 +1,8 @@
 //! The series arms of `exp`, `from_rotation_vector`, `integrate` and `step` (the spec's
 //! `cos_of_root` and `sinc_of_root`: cos √u and sin √u / √u as truncated series in u = angle²,
-//! for u <= 1) against cos and sin summed in double-double arithmetic.
+//! for u <= 1) against cos and sin summed in double-double arithmetic; and the angle of `log`
+//! and `slerp` (the spec's `atan2_upper`, a minimax polynomial) against atan2 in double-double,
+//! at the end of the file.
 //!
 //! First where x² is exact in the type (x = k 2^-26 in f64, k 2^-12 in f32), so that u is the
 //! exact square and the error is the series' own. Bounds, in ulps of the exact value:
@@ -309,4 +311,117 @@ fn step_from_the_identity_is_the_rotation_by_h_omega() {
 /// `cos_sinc_of_square` for 0 <= u <= 4: the series to u^30.
 fn cos_sinc_of_square_wide(u: Dd) -> (Dd, Dd) {
     cos_sinc_series(u, 30)
+}
+
+/// atan2(y, x) for y > 0 in double-double, to about 2^-100: θ0 = atan2 of the library, and the
+/// exact angle is θ0 + atan((y cos θ0 - x sin θ0)/(x cos θ0 + y sin θ0)), whose argument is
+/// below 2^-50 and wants only its leading digits; the numerator in double-double from cos and
+/// sin of θ0 (those of θ0/4 <= π/4 by the series, doubled twice).
+fn atan2_dd(y: f64, x: f64) -> Dd {
+    let t0 = y.atan2(x);
+    let (mut c, mut sn) = cos_sin(t0 / 4.0);
+    for _ in 0..2 {
+        let two_sc = mul(mul(sn, c), Dd(2.0, 0.0));
+        c = mul(add(c, Dd(-sn.0, -sn.1)), add(c, sn));
+        sn = two_sc;
+    }
+    let num = add(mul(Dd(y, 0.0), c), Dd(-1.0, 0.0).scale(mul(Dd(x, 0.0), sn)));
+    let den = x * c.0 + y * sn.0;
+    two_sum(t0, num.0 / den)
+}
+
+impl Dd {
+    /// a times this, for a = ±1 or a power of two (exact).
+    fn scale(self, a: Dd) -> Dd {
+        Dd(self.0 * a.0, self.1 * a.0)
+    }
+}
+
+/// The bound of `atan2_upper` in ulps of the angle θ, in either type (u = 2^-53 in f64, 2^-24
+/// in f32, one rounding; the polynomial's own error below 0.035 ε of |atan t|): θ = kπ/4 +
+/// atan t with t = n/d, |t| <= 1/2.
+/// - Near the x axis with x > 0 (k = 0): t = y/x rounds once, which moves atan t by at most u
+///   |θ| <= 1 ulp (|t|/((1 + t²) atan t) <= 1); t w P (w = t², |t w P| <= |t|/12) is formed to
+///   six roundings of its size, 0.54 ulp (|t| <= 1.08 θ); the polynomial 0.07; the sum, 0.5.
+///   2.1 in all.
+/// - Elsewhere (k >= 1, θ >= atan(1/2) = 0.46): t = n/d with n exact (-x, y, or y - |x| with
+///   y/|x| in (1/2, 2), Sterbenz), d one rounding and the quotient one: 2u |atan t| <= 0.64u
+///   (|t| <= 1/3 between the axes, 0.46u near them); t w P 0.17u, the polynomial 0.035u, the
+///   sums of the small terms 0.1u (k π/4 is k H + k L, H exact times k and L to u of itself):
+///   0.95u, plus half an ulp of θ for the last sum; ulp(θ) >= u/2 (θ >= 0.46 > 1/4, where it
+///   is u/2 below θ = 1/2): 2.4.
+/// Both within 2.4; 1.35 measured in each type.
+const ATAN_BOUND: f64 = 2.4;
+
+/// The angle's x values against y = 1: across five decades each way of x/y, and around the
+/// sectors' edges (x/y = ±1/2, ±1, ±2) and the axes.
+fn atan_x_values() -> Vec<f64> {
+    let mut r = Rng::new(0xa7a2);
+    let mut xs: Vec<f64> = (0..100_000)
+        .map(|_| {
+            let m = r.log_range(1e-5, 1e5);
+            if r.unit() < 0.5 {
+                m
+            } else {
+                -m
+            }
+        })
+        .collect();
+    for edge in [0.5, 1.0, 2.0, -0.5, -1.0, -2.0] {
+        for k in -2000..=2000 {
+            xs.push(edge * (1.0 + f64::from(k) * 2f64.powi(-50)));
+        }
+    }
+    xs.extend([0.0, -0.0, 1e-300, -1e-300, 2f64.powi(40), -(2f64.powi(40))]);
+    xs
+}
+
+/// log((x, (y, 0, 0))) = (½ ln(x² + y²), (atan2(y, x), 0, 0)) for y a power of two: n = y, its
+/// reciprocal and the product by it are exact, so the vector part is `atan2_upper`'s angle as
+/// it rounded, in both types and at three scales.
+#[test]
+fn the_angle_of_log_is_within_its_bound_of_atan2() {
+    let mut worst = (0.0f64, 0.0f64);
+    for y in [1.0, 2f64.powi(-20), 2f64.powi(20)] {
+        for x in atan_x_values() {
+            let x = x * y;
+            let got = s::log([x, y, 0.0, 0.0])[1];
+            let e = ulps(got, atan2_dd(y, x), 53);
+            assert!(
+                e <= ATAN_BOUND,
+                "f64: atan2({y:e}, {x:e}): {got:e}, {e} ulp"
+            );
+            worst.0 = worst.0.max(e);
+            let (x32, y32) = (x as f32, y as f32);
+            let got = s32::log([x32, y32, 0.0, 0.0])[1];
+            let e = ulps(f64::from(got), atan2_dd(f64::from(y32), f64::from(x32)), 24);
+            assert!(
+                e <= ATAN_BOUND,
+                "f32: atan2({y32:e}, {x32:e}): {got:e}, {e} ulp"
+            );
+            worst.1 = worst.1.max(e);
+        }
+    }
+    eprintln!("largest errors (f64, f32) of the angle in ulps: {worst:?}");
+}
+
+/// On the axes the angle is the type's nearest 0, π/2 and π: k H + k L rounds once.
+#[test]
+fn the_angle_of_log_on_the_axes_is_the_nearest() {
+    let half_pi = s::log([0.0, 1.0, 0.0, 0.0])[1];
+    assert_eq!(half_pi, std::f64::consts::FRAC_PI_2);
+    assert_eq!(
+        s32::log([0.0, 1.0, 0.0, 0.0])[1],
+        std::f32::consts::FRAC_PI_2
+    );
+    // y tiny against x: the angle is y/x itself, and π less that for x < 0.
+    assert_eq!(s::log([1.0, 2f64.powi(-40), 0.0, 0.0])[1], 2f64.powi(-40));
+    assert_eq!(
+        s::log([-1.0, 2f64.powi(-60), 0.0, 0.0])[1],
+        std::f64::consts::PI
+    );
+    assert_eq!(
+        s32::log([-1.0, 2f32.powi(-30), 0.0, 0.0])[1],
+        std::f32::consts::PI
+    );
 }
