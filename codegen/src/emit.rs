@@ -380,17 +380,65 @@ struct Emitter<'g> {
 }
 
 /// How the generated code writes a rational constant: whether it is negative (then written
-/// `-` and its magnitude), and its magnitude as an exact decimal, or as the quotient of two
-/// integers (`n.0 / d.0`), which the code divides in the scalar type.
+/// `-` and its magnitude), and its magnitude: where it has an exact decimal, the type's value
+/// nearest to it (as the compiler rounds that decimal), written as the shortest decimal the
+/// compiler reads back as that value, or as the standard library's constant where it is one
+/// (clippy rejects a literal of more digits than the type holds, and one that spells such a
+/// constant: `excessive_precision`, `approx_constant`); else as the quotient of two integers
+/// (`n.0 / d.0`), which the code divides in the scalar type.
 enum Written {
     Decimal(String),
+    Std(&'static str, f64),
     Quotient(String, String),
 }
 
-fn written(r: Rational) -> (bool, Written) {
+/// The constants of `core::f64::consts` (and `core::f32::consts`) that clippy's
+/// `approx_constant` knows, by name.
+const STD_CONSTANTS: [(&str, f64); 19] = [
+    ("E", std::f64::consts::E),
+    ("FRAC_1_PI", std::f64::consts::FRAC_1_PI),
+    ("FRAC_1_SQRT_2", std::f64::consts::FRAC_1_SQRT_2),
+    ("FRAC_2_PI", std::f64::consts::FRAC_2_PI),
+    ("FRAC_2_SQRT_PI", std::f64::consts::FRAC_2_SQRT_PI),
+    ("FRAC_PI_2", std::f64::consts::FRAC_PI_2),
+    ("FRAC_PI_3", std::f64::consts::FRAC_PI_3),
+    ("FRAC_PI_4", std::f64::consts::FRAC_PI_4),
+    ("FRAC_PI_6", std::f64::consts::FRAC_PI_6),
+    ("FRAC_PI_8", std::f64::consts::FRAC_PI_8),
+    ("LN_10", std::f64::consts::LN_10),
+    ("LN_2", std::f64::consts::LN_2),
+    ("LOG10_2", std::f64::consts::LOG10_2),
+    ("LOG10_E", std::f64::consts::LOG10_E),
+    ("LOG2_10", std::f64::consts::LOG2_10),
+    ("LOG2_E", std::f64::consts::LOG2_E),
+    ("PI", std::f64::consts::PI),
+    ("SQRT_2", std::f64::consts::SQRT_2),
+    ("TAU", std::f64::consts::TAU),
+];
+
+fn written(r: Rational, scalar: Scalar) -> (bool, Written) {
     let a = Rational::new(r.num().abs(), r.den()).unwrap_or(r);
     let magnitude = match a.exact_decimal() {
-        Some(d) => Written::Decimal(d),
+        Some(d) => {
+            // The type's value (correctly rounded by the parser, as the compiler rounds the
+            // literal), its shortest decimal, and the constant it is, if it is one.
+            let (value, shortest, is) = match scalar {
+                Scalar::F64 => {
+                    let v = d.parse::<f64>().unwrap_or(f64::NAN);
+                    (v, format!("{v:?}"), STD_CONSTANTS.iter().find(|c| c.1 == v))
+                }
+                Scalar::F32 => {
+                    let v = d.parse::<f32>().unwrap_or(f32::NAN);
+                    let is = STD_CONSTANTS.iter().find(|c| c.1 as f32 == v);
+                    (f64::from(v), format!("{v:?}"), is)
+                }
+            };
+            match is {
+                _ if !value.is_finite() => Written::Decimal(d),
+                Some((name, _)) => Written::Std(name, value),
+                None => Written::Decimal(shortest),
+            }
+        }
         None => Written::Quotient(format!("{}.0", a.num()), format!("{}.0", a.den())),
     };
     (r.num() < 0, magnitude)
@@ -440,9 +488,10 @@ impl Constants {
                         Scalar::F32 => t.parse::<f32>().ok().map(f64::from),
                         Scalar::F64 => t.parse::<f64>().ok(),
                     };
-                    let (negative, written) = written(*r);
+                    let (negative, written) = written(*r, scalar);
                     let magnitude = match written {
                         Written::Decimal(d) => parse(&d),
+                        Written::Std(_, v) => Some(v),
                         Written::Quotient(n, d) => parse(&n).zip(parse(&d)).map(|(n, d)| n / d),
                     };
                     magnitude.map(|m| if negative { -m } else { m })
@@ -1336,9 +1385,13 @@ impl Emitter<'_> {
     }
 
     fn literal(&self, r: Rational) -> (Expr, u8) {
-        let (neg, written) = written(r);
+        let (neg, written) = written(r, self.scalar);
         let (body, prec) = match written {
             Written::Decimal(d) => (ast::float(&d), ATOM),
+            Written::Std(name, _) => (
+                ast::path(&["core", self.scalar.name(), "consts", name]),
+                ATOM,
+            ),
             Written::Quotient(n, d) => (
                 ast::binary(
                     ast::float(&n),

@@ -575,6 +575,42 @@ fn identifiers(line: &str) -> Vec<&str> {
 /// ln call even where that branch was not taken (BENCHMARKS.md, 42). Work the call's arm reads
 /// stays before it, and work after the call that reads an earlier value keeps that value bound
 /// before the call (`work_that_waits_for_no_call_comes_before_the_first`).
+/// A constant with an exact decimal is written as the shortest decimal that reads back as the
+/// type's nearest value (the exact decimal of a polynomial's coefficient has 50 digits, which
+/// clippy's `excessive_precision` rejects), and as the standard library's constant where it is
+/// one (`approx_constant` rejects 0.7853981633974483 for π/4); the code computes the same.
+#[test]
+fn a_constant_is_written_in_the_fewest_digits_that_give_its_value() {
+    let probe = "
+/// π/4 as f64 holds it, and a coefficient of 53 bits.
+#[row(1)]
+pub fn literal_probe(a: Scalar) -> Scalar {
+    a * (884279719003555 / 1125899906842624) + a * a * (-6004799503160633 / 18014398509481984)
+}
+";
+    let dir = scratch("literals");
+    let spec = spec_with(&dir, "literals.qspec", probe);
+    for (scalar, pi_4, third) in [
+        ("f64", "core::f64::consts::FRAC_PI_4", "0.33333333333333176"),
+        ("f32", "core::f32::consts::FRAC_PI_4", "0.33333334"),
+    ] {
+        let src = emit_probes(&dir, scalar, &spec, "literal_probe");
+        let body = function_body(&src, "literal_probe");
+        assert!(body.contains(pi_4), "{scalar}: π/4 as `{pi_4}`:\n{body}");
+        assert!(
+            body.contains(&format!("* {third}")),
+            "{scalar}: `{third}`:\n{body}"
+        );
+        assert!(
+            !body.contains("0.785398163397448"),
+            "{scalar}: no digits of π/4:\n{body}"
+        );
+        let file = format!("literals_{scalar}.rs");
+        std::fs::write(dir.join(&file), &src).unwrap_or_else(|e| panic!("{file}: {e}"));
+        compile(&dir, &file, "lib");
+    }
+}
+
 #[test]
 fn work_that_no_call_waits_for_comes_after_the_branch_of_a_call() {
     let probe = "

@@ -350,7 +350,8 @@ impl Dd {
 ///   sums of the small terms 0.1u (k π/4 is k H + k L, H exact times k and L to u of itself):
 ///   0.95u, plus half an ulp of θ for the last sum; ulp(θ) >= u/2 (θ >= 0.46 > 1/4, where it
 ///   is u/2 below θ = 1/2): 2.4.
-/// Both within 2.4; 1.35 measured in each type.
+///
+/// Both within 2.4; measured 1.57 in f64 and 1.24 in f32.
 const ATAN_BOUND: f64 = 2.4;
 
 /// The angle's x values against y = 1: across five decades each way of x/y, and around the
