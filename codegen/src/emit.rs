@@ -393,28 +393,39 @@ enum Written {
 }
 
 /// The constants of `core::f64::consts` (and `core::f32::consts`) that clippy's
-/// `approx_constant` knows, by name.
-const STD_CONSTANTS: [(&str, f64); 19] = [
-    ("E", std::f64::consts::E),
-    ("FRAC_1_PI", std::f64::consts::FRAC_1_PI),
-    ("FRAC_1_SQRT_2", std::f64::consts::FRAC_1_SQRT_2),
-    ("FRAC_2_PI", std::f64::consts::FRAC_2_PI),
-    ("FRAC_2_SQRT_PI", std::f64::consts::FRAC_2_SQRT_PI),
-    ("FRAC_PI_2", std::f64::consts::FRAC_PI_2),
-    ("FRAC_PI_3", std::f64::consts::FRAC_PI_3),
-    ("FRAC_PI_4", std::f64::consts::FRAC_PI_4),
-    ("FRAC_PI_6", std::f64::consts::FRAC_PI_6),
-    ("FRAC_PI_8", std::f64::consts::FRAC_PI_8),
-    ("LN_10", std::f64::consts::LN_10),
-    ("LN_2", std::f64::consts::LN_2),
-    ("LOG10_2", std::f64::consts::LOG10_2),
-    ("LOG10_E", std::f64::consts::LOG10_E),
-    ("LOG2_10", std::f64::consts::LOG2_10),
-    ("LOG2_E", std::f64::consts::LOG2_E),
-    ("PI", std::f64::consts::PI),
-    ("SQRT_2", std::f64::consts::SQRT_2),
-    ("TAU", std::f64::consts::TAU),
+/// `approx_constant` knows, by name, with the fewest digits at which it takes a literal for one.
+const STD_CONSTANTS: [(&str, f64, usize); 19] = [
+    ("E", std::f64::consts::E, 4),
+    ("FRAC_1_PI", std::f64::consts::FRAC_1_PI, 4),
+    ("FRAC_1_SQRT_2", std::f64::consts::FRAC_1_SQRT_2, 5),
+    ("FRAC_2_PI", std::f64::consts::FRAC_2_PI, 5),
+    ("FRAC_2_SQRT_PI", std::f64::consts::FRAC_2_SQRT_PI, 5),
+    ("FRAC_PI_2", std::f64::consts::FRAC_PI_2, 5),
+    ("FRAC_PI_3", std::f64::consts::FRAC_PI_3, 5),
+    ("FRAC_PI_4", std::f64::consts::FRAC_PI_4, 5),
+    ("FRAC_PI_6", std::f64::consts::FRAC_PI_6, 5),
+    ("FRAC_PI_8", std::f64::consts::FRAC_PI_8, 5),
+    ("LN_10", std::f64::consts::LN_10, 5),
+    ("LN_2", std::f64::consts::LN_2, 5),
+    ("LOG10_2", std::f64::consts::LOG10_2, 5),
+    ("LOG10_E", std::f64::consts::LOG10_E, 5),
+    ("LOG2_10", std::f64::consts::LOG2_10, 5),
+    ("LOG2_E", std::f64::consts::LOG2_E, 5),
+    ("PI", std::f64::consts::PI, 3),
+    ("SQRT_2", std::f64::consts::SQRT_2, 5),
+    ("TAU", std::f64::consts::TAU, 3),
 ];
+
+/// Whether clippy's `approx_constant` takes the literal `text` for one of the constants: longer
+/// than the constant's fewest digits, and a prefix of its decimal or that decimal rounded to as
+/// many places (`0.785398` for π/4, which f32's value next to it, 1647099/2^21, is written as).
+fn spells_a_constant(text: &str) -> bool {
+    STD_CONSTANTS.iter().any(|&(_, c, digits)| {
+        text.len() > digits
+            && (c.to_string().starts_with(text)
+                || text.len() >= 2 && format!("{c:.*}", text.len() - 2) == text)
+    })
+}
 
 fn written(r: Rational, scalar: Scalar) -> (bool, Written) {
     let a = Rational::new(r.num().abs(), r.den()).unwrap_or(r);
@@ -435,13 +446,21 @@ fn written(r: Rational, scalar: Scalar) -> (bool, Written) {
             };
             match is {
                 _ if !value.is_finite() => Written::Decimal(d),
-                Some((name, _)) => Written::Std(name, value),
+                Some((name, _, _)) => Written::Std(name, value),
+                // Close to a constant but not it: the exact quotient, which the lint does not
+                // read (its integers are exact in either type, but for a numerator beyond the
+                // type's digits, which rounds once before the division by a power of two).
+                None if spells_a_constant(&shortest) => quotient(a),
                 None => Written::Decimal(shortest),
             }
         }
-        None => Written::Quotient(format!("{}.0", a.num()), format!("{}.0", a.den())),
+        None => quotient(a),
     };
     (r.num() < 0, magnitude)
+}
+
+fn quotient(a: Rational) -> Written {
+    Written::Quotient(format!("{}.0", a.num()), format!("{}.0", a.den()))
 }
 
 /// Which nodes depend on no input, and the values of those the generator can evaluate, for
@@ -831,9 +850,13 @@ impl Emitter<'_> {
                     }
                 }
             }
+            // Only work without a call of its own moves: a call (or a branch whose arm calls)
+            // that feeds only the output keeps its level, so that the ln of log, at level 1,
+            // stays before a call of level 2 (found in review: it moved after glibc's atan).
             let key = |id: &Id| {
                 let level = levels[id];
-                if level < max_level && !feeds_higher.contains(id) {
+                if level < max_level && !feeds_higher.contains(id) && !self.calls_itself(*id, &in_s)
+                {
                     max_level + 1
                 } else {
                     level
@@ -1307,7 +1330,6 @@ impl Emitter<'_> {
         extra: &FastMap<Id, Vec<Id>>,
         levels: &mut FastMap<Id, u32>,
     ) {
-        let node = self.g.node(id);
         let below = self
             .scheduled_operands(id, extra)
             .iter()
@@ -1315,7 +1337,13 @@ impl Emitter<'_> {
             .max()
             .copied()
             .unwrap_or(0);
-        let calls = match node {
+        let calls = self.calls_itself(id, in_s);
+        levels.insert(id, below + u32::from(calls));
+    }
+
+    /// Whether `id` is a library call, or a branch whose arms call one (outside `in_s`).
+    fn calls_itself(&self, id: Id, in_s: &FastMap<Id, usize>) -> bool {
+        match self.g.node(id) {
             Node::Call(f, _) => is_library_call(*f),
             Node::Branch { then, els, .. } => {
                 let mut arms = then.clone();
@@ -1323,8 +1351,7 @@ impl Emitter<'_> {
                 self.calls_within(&arms, in_s)
             }
             _ => false,
-        };
-        levels.insert(id, below + u32::from(calls));
+        }
     }
 
     /// What must be computed before `id` in its region: its eager operands, and for a branch
@@ -1562,6 +1589,20 @@ impl Emitter<'_> {
         self.render_node(id, ops)
     }
 
+    /// The operand x of a product 2 x (either order), where x is read by a name or is an
+    /// input, so that writing it twice costs nothing.
+    fn doubled(&self, a: Id, b: Id) -> Option<Id> {
+        let two = Rational::int(2);
+        let x = match (self.g.as_const(a), self.g.as_const(b)) {
+            (Some(r), None) if r == two => b,
+            (None, Some(r)) if r == two => a,
+            _ => return None,
+        };
+        let x = self.resolve(x);
+        let cheap = self.names.contains_key(&x) || matches!(self.g.node(x), Node::Input { .. });
+        cheap.then_some(x)
+    }
+
     fn render_node(&mut self, id: Id, ops: &mut OpCount) -> (Expr, u8) {
         if let Some(range) = self.open_range(id) {
             ops.cmp += self.comparisons_of_range(id);
@@ -1603,6 +1644,18 @@ impl Emitter<'_> {
             Node::IsFinite(a) => {
                 ops.cmp += 1;
                 (self.float_method(a, "is_finite", ops), ATOM)
+            }
+            // 2 x as x + x where x is a name or an input: the same value, bit for bit, and a
+            // sum where the product took the other pipe (to_rotation_matrix sv f64 1.10 ->
+            // 1.00 of glam on the Zen 3 host, BENCHMARKS.md, 44).
+            Node::Mul(a, b) if self.doubled(a, b).is_some() => {
+                ops.add += 1;
+                let x = self.doubled(a, b).unwrap_or(a);
+                let (e, _) = self.render(x, ops);
+                (
+                    ast::binary(e.clone(), BinOp::Add(Default::default()), e),
+                    ADD,
+                )
             }
             Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
                 let (prec, op) = match node {

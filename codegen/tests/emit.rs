@@ -587,6 +587,13 @@ fn a_constant_is_written_in_the_fewest_digits_that_give_its_value() {
 pub fn literal_probe(a: Scalar) -> Scalar {
     a * (884279719003555 / 1125899906842624) + a * a * (-6004799503160633 / 18014398509481984)
 }
+
+/// π/4 to 21 bits, whose shortest f32 decimal is 0.785398: clippy's `approx_constant` takes it
+/// for π/4 (found in review).
+#[row(1)]
+pub fn near_constant_probe(a: Scalar) -> Scalar {
+    a * (1647099 / 2097152)
+}
 ";
     let dir = scratch("literals");
     let spec = spec_with(&dir, "literals.qspec", probe);
@@ -605,22 +612,72 @@ pub fn literal_probe(a: Scalar) -> Scalar {
             !body.contains("0.785398163397448"),
             "{scalar}: no digits of π/4:\n{body}"
         );
+        let src_near = emit_probes(&dir, scalar, &spec, "near_constant_probe");
+        let near = function_body(&src_near, "near_constant_probe");
+        if scalar == "f32" {
+            assert!(
+                near.contains("1647099.0 / 2097152.0"),
+                "f32: a quotient:\n{near}"
+            );
+        } else {
+            assert!(
+                near.contains("0.785398006439209"),
+                "f64: its decimal:\n{near}"
+            );
+        }
+        let file = format!("near_{scalar}.rs");
+        std::fs::write(dir.join(&file), &src_near).unwrap_or_else(|e| panic!("{file}: {e}"));
+        compile(&dir, &file, "lib");
         let file = format!("literals_{scalar}.rs");
         std::fs::write(dir.join(&file), &src).unwrap_or_else(|e| panic!("{file}: {e}"));
         compile(&dir, &file, "lib");
     }
 }
 
+/// 2 x is written x + x where x is an input or a name (the same value, bit for bit, a sum in
+/// place of a product: BENCHMARKS.md, 44), and stays a product of an expression, which x + x
+/// would write twice; the operation count follows what is written.
+#[test]
+fn a_product_by_two_of_a_name_is_written_as_a_sum() {
+    let probe = "
+/// 2 a b, and 2 (a b + 1).
+#[row(1)]
+pub fn double_probe(a: Scalar, b: Scalar) -> Scalar {
+    2 * a * b + 2 * (a * b + 1)
+}
+";
+    let dir = scratch("double");
+    let spec = spec_with(&dir, "double.qspec", probe);
+    let src = emit_probes(&dir, "f64", &spec, "double_probe");
+    let body = function_body(&src, "double_probe");
+    assert!(
+        body.contains("(a + a) * b") || body.contains("(b + b) * a"),
+        "2 a b as (a + a) b or (b + b) a:\n{body}"
+    );
+    assert!(
+        body.contains("2.0 * (a * b + 1.0)"),
+        "2 (a b + 1) a product:\n{body}"
+    );
+    assert!(
+        src.contains("Operations after CSE: 6 (3 mul, 3 add/sub)"),
+        "the count of what is written:\n{src}"
+    );
+    std::fs::write(dir.join("double.rs"), &src).unwrap_or_else(|e| panic!("double.rs: {e}"));
+    compile(&dir, "double.rs", "lib");
+}
+
 #[test]
 fn work_that_no_call_waits_for_comes_after_the_branch_of_a_call() {
     let probe = "
-/// A call in one arm of a branch, work it reads, and work only the output waits for.
+/// A call in one arm of a branch, work it reads, work only the output waits for, and calls
+/// two deep.
 #[row(1)]
 pub fn call_order_probe(a: Scalar, b: Scalar) -> Quat {
     let f = b * b + a;
     let l = if a * a < 1 { a } else { ln(f) };
     let r = sqrt(b) * b + b;
-    (l, [r, r * b, a])
+    let t = atan(sin(b) * b);
+    (l, [r, t * b, t + b])
 }
 ";
     let dir = scratch("call_after");
@@ -638,6 +695,12 @@ pub fn call_order_probe(a: Scalar, b: Scalar) -> Quat {
     assert!(
         at("math::ln(") < at("math::sqrt("),
         "work no call waits for comes after the branch of the call:\n{body}"
+    );
+    // A call that feeds only the output keeps its level: the branch of ln (one call deep)
+    // before the atan of a sine (two deep; found in review: the branch had moved after it).
+    assert!(
+        at("math::ln(") < at("math::atan("),
+        "a call keeps its level:\n{body}"
     );
     // The project's log: its angle (from the square root of |v|², on to the output only) after
     // the branch of ln, in the hot path of each scalar type.

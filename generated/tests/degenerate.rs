@@ -588,3 +588,39 @@ fn exp_is_finite_where_e_to_the_s_alone_overflows() {
     // Where the result is infinite, it is: e^800 cos 1.
     assert_eq!(s::exp([800.0, 1.0, 0.0, 0.0])[0], INF);
 }
+
+/// slerp of tiny and huge ends is the slerp of the unit ends times their scale: the result is
+/// q₁ (cos λθ, ẑ sin λθ), and θ and ẑ do not change with the scale of d = q₁* q₂ (found in
+/// review: with the sector of the angle told from ‖v‖² and c², both 0 or both ∞ at these
+/// scales, the result was NaN). Within 16 ulps of the type, scale for scale (the scaled ends
+/// are exact: powers of two).
+#[test]
+fn slerp_of_tiny_and_huge_ends_is_scaled_slerp() {
+    let a = s::normalize([0.3, -0.5, 0.7, 0.2]);
+    let b = s::normalize([-0.1, 0.4, 0.6, -0.8]);
+    for lambda in [0.0, 0.25, 0.5, 1.0] {
+        let want = s::slerp(a, b, lambda);
+        for e in [-400, -340, -200, 200, 340, 500] {
+            let k = pow2(e);
+            let got = s::slerp(a.map(|x| x * k), b.map(|x| x * k), lambda);
+            let back: Vec<f64> = got.iter().map(|x| x / k).collect();
+            assert!(
+                close(&back, &want, 16.0 * f64::EPSILON),
+                "2^{e}, λ = {lambda}: {got:?} against {want:?} times 2^{e}"
+            );
+        }
+        let a32 = a.map(|x| x as f32);
+        let b32 = b.map(|x| x as f32);
+        let want = s32::slerp(a32, b32, lambda as f32);
+        for e in [-60, -40, 40, 60] {
+            let k = pow2_32(e);
+            let got = s32::slerp(a32.map(|x| x * k), b32.map(|x| x * k), lambda as f32);
+            let back: Vec<f64> = got.iter().map(|x| f64::from(x / k)).collect();
+            let want: Vec<f64> = want.iter().map(|x| f64::from(*x)).collect();
+            assert!(
+                close(&back, &want, 16.0 * f64::from(f32::EPSILON)),
+                "f32 2^{e}, λ = {lambda}: {got:?}"
+            );
+        }
+    }
+}

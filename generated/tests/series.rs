@@ -338,7 +338,7 @@ impl Dd {
 }
 
 /// The bound of `atan2_upper` in ulps of the angle θ, in either type (u = 2^-53 in f64, 2^-24
-/// in f32, one rounding; the polynomial's own error below 0.035 ε of |atan t|): θ = kπ/4 +
+/// in f32, one rounding; the polynomial's own error below 0.0353 ε of |atan t|): θ = kπ/4 +
 /// atan t with t = n/d, |t| <= 1/2.
 /// - Near the x axis with x > 0 (k = 0): t = y/x rounds once, which moves atan t by at most u
 ///   |θ| <= 1 ulp (|t|/((1 + t²) atan t) <= 1); t w P (w = t², |t w P| <= |t|/12) is formed to

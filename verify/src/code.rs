@@ -1513,7 +1513,7 @@ fn pow_add<A: Api>(&(q, a, b): &(Q, f64, f64)) -> Option<Compared> {
 ///
 /// That is log's scaled path. Its fast path (|v|² and |q|² inside the safe range) takes
 /// ½ ln fl(s² + |v|²): the sum of four squares to γ(4), halved by the ½, so 2u + 2u|ln|q||
-/// (3u less); the angle from `atan2_upper` ([`slerp_angle_error`], (1.2 + π)u instead of
+/// (3u less); the angle from `atan2_upper` ([`slerp_angle_error`], (1.25 + π)u instead of
 /// atan2's 2πu); the vector part Â·(1/n̂)·v with n̂ to 2.5u, the reciprocal and two products:
 /// 5u·A, 0.5u·A more than above (A ≤ π: at most 1.57u more, against the 1.94u the angle gives
 /// back). It stays inside the same tolerance.
@@ -1537,7 +1537,7 @@ fn exp_of_log<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
 /// The generated scalar part is within (3|ln|q|| + 6)u of ln|q| on every path (see
 /// [`exp_of_log`]); the vector part, of length A ≤ π, within 2.25u + the angle's error + the
 /// length's and direction's: on the scaled path 2πu (atan2) + 4.5u·A + u·A ≤ (2.25 + 7.5π)u, on
-/// the fast path (1.2 + π)u (`atan2_upper`) + 5u·A + u·A ≤ (3.45 + 7π)u; both ≤ (8.75 + 5.5π)u,
+/// the fast path (1.25 + π)u (`atan2_upper`) + 5u·A + u·A ≤ (3.5 + 7π)u; both ≤ (8.75 + 5.5π)u,
 /// the tolerance. The reference:
 /// ln of |w| (to 1.5 ε₆₄) plus the exact log2 of the scale times ln 2, two roundings: ≤
 /// (2|ln|q|| + 3)ε₆₄; atan2 and the direction ≤ (2π + 3)ε₆₄. Error: the sum of the scalar
@@ -1598,7 +1598,7 @@ fn slerp_start<A: Api>(&(q1, q2): &(Q, Q)) -> Option<Compared> {
 ///
 /// With d = q1* q2 exact, p = d/|d| and q1 ⊗ p = |q1|² q2/(|q1||q2|) = q2 |q1|/|q2|, off from q2
 /// by (|η1| + |η2|)/2. d is computed to 2γ(4); p = (cos Â, v/n sin Â) with Â = atan2(n, c)
-/// taken from `atan2_upper` to (1.2 + π)u ([`slerp_angle_error`]), n's 2.5u turns it by 1.25u, cos and sin
+/// taken from `atan2_upper` to (1.25 + π)u ([`slerp_angle_error`]), n's 2.5u turns it by 1.25u, cos and sin
 /// 2u, the vector part 5.5u (see [`slerp_norm`]); the product by q1 2γ(4) more.
 fn slerp_end<A: Api>(&(q1, q2): &(Q, Q)) -> Option<Compared> {
     let out = A::slerp(q1, q2, 1.0);
@@ -1612,16 +1612,16 @@ fn slerp_end<A: Api>(&(q1, q2): &(Q, Q)) -> Option<Compared> {
 
 /// The absolute error of slerp's angle Â = atan2(n, c) (n ≥ 0), computed by the spec's
 /// `atan2_upper`: Â = kπ/4 + atan t, t = num/den with |t| ≤ 1/2, atan t = t + t·w·P(w) (w = t²,
-/// P a minimax polynomial, its own error below 0.035ε of |atan t|), kπ/4 = kH + kL. Near the x
+/// P a minimax polynomial, its own error below 0.0353ε of |atan t|), kπ/4 = kH + kL. Near the x
 /// axis with c > 0 (k = 0, Â ≤ atan(1/2) = 0.46): t = n/c rounds once, moving atan t by ≤ u·Â;
 /// t·w·P (≤ |t|/12) to six roundings, 0.54u·Â; the polynomial 0.07u·Â; the sum u·Â: ≤ 2.6u·Â ≤
-/// 1.2u. Elsewhere (k ≥ 1): num exact (Sterbenz between the axes), den and the quotient one
+/// 1.21u. Elsewhere (k ≥ 1): num exact (Sterbenz between the axes), den and the quotient one
 /// rounding each, 2u·|atan t| ≤ 0.64u; t·w·P 0.17u, the polynomial 0.035u, the small sums 0.1u;
-/// the last sum u·Â: ≤ 0.95u + u·Â. In all ≤ (1.2 + π)u (atan2 itself: 2u·Â ≤ 2πu). Measured
+/// the last sum u·Â: ≤ 0.95u + u·Â. In all ≤ (1.25 + π)u (atan2 itself: 2u·Â ≤ 2πu). Measured
 /// within 1.6 ulp of Â in both types (generated/tests/series.rs, whose header has the bound in
 /// ulps).
 fn slerp_angle_error(eps: f64) -> f64 {
-    (1.2 + PI) * eps / 2.0
+    (1.25 + PI) * eps / 2.0
 }
 
 /// The angle between slerp(q1, q2, λ1) and slerp(q1, q2, λ2) is |λ1 - λ2| Θ (on the circle:
@@ -1630,7 +1630,7 @@ fn slerp_angle_error(eps: f64) -> f64 {
 /// Both points are q1 ⊗ (cos λÂ, ẑ sin λÂ) with the same computed d = q1* q2 = (c, v), so the
 /// same half angle Â = atan2(n, c) and axis ẑ = v/n: they lie on one great circle and their
 /// angle is |λ1 - λ2| Â, whatever ẑ's error. Â is off from Θ by ≤ 2γ(4) (d's error turns it by at most that) +
-/// (1.2 + π)u (the angle from `atan2_upper`, [`slerp_angle_error`]) + 1.25u (n̂): times |λ1 - λ2|. Each point's own error: cos and sin 2u each (the
+/// (1.25 + π)u (the angle from `atan2_upper`, [`slerp_angle_error`]) + 1.25u (n̂): times |λ1 - λ2|. Each point's own error: cos and sin 2u each (the
 /// larger counts, 2u), λÂ rounded by ≤ |λ|πu, the vector part v sin(λÂ)/n: its length off by
 /// 3.5u (n 2.5u, the division and the product 0.5u each), which turns the point by at most
 /// half that, under 2u; the product by q1 2γ(4). The reference Θ and the measured angle are computed in f64 from normalized vectors:
@@ -3297,7 +3297,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
         Def {
             row: 14,
             name: "slerp",
-            claim: "slerp(q1, q2, 1) = q2; tol (|η1| + |η2|)/2 + 4γ(4) + 13.25u".into(),
+            claim: "slerp(q1, q2, 1) = q2; tol (|η1| + |η2|)/2 + 4γ(4) + (8 + π)u".into(),
             params: &["q1", "q2"],
             hard: hard.clone(),
             random: unit_pair_s::<A>(),
@@ -3312,7 +3312,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
             row: 14,
             name: "slerp",
             claim: "angle(slerp(λ1), slerp(λ2)) = |λ1 - λ2|·angle(q1, q2) (mod 2π into [0, π]), \
-                    λ in [-2, 3); tol |λ1-λ2|(2γ(4) + 7.75u + 2ε₆₄) \
+                    λ in [-2, 3); tol |λ1-λ2|(2γ(4) + (2.5 + π)u + 2ε₆₄) \
                     + Σ(4u + |λi|πu + 2γ(4)) + 2ε₆₄"
                 .into(),
             params: &["q1", "q2", "lambda1", "lambda2"],
