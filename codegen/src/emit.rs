@@ -1589,20 +1589,6 @@ impl Emitter<'_> {
         self.render_node(id, ops)
     }
 
-    /// The operand x of a product 2 x (either order), where x is read by a name or is an
-    /// input, so that writing it twice costs nothing.
-    fn doubled(&self, a: Id, b: Id) -> Option<Id> {
-        let two = Rational::int(2);
-        let x = match (self.g.as_const(a), self.g.as_const(b)) {
-            (Some(r), None) if r == two => b,
-            (None, Some(r)) if r == two => a,
-            _ => return None,
-        };
-        let x = self.resolve(x);
-        let cheap = self.names.contains_key(&x) || matches!(self.g.node(x), Node::Input { .. });
-        cheap.then_some(x)
-    }
-
     fn render_node(&mut self, id: Id, ops: &mut OpCount) -> (Expr, u8) {
         if let Some(range) = self.open_range(id) {
             ops.cmp += self.comparisons_of_range(id);
@@ -1644,18 +1630,6 @@ impl Emitter<'_> {
             Node::IsFinite(a) => {
                 ops.cmp += 1;
                 (self.float_method(a, "is_finite", ops), ATOM)
-            }
-            // 2 x as x + x where x is a name or an input: the same value, bit for bit, and a
-            // sum where the product took the other pipe (to_rotation_matrix sv f64 1.10 ->
-            // 1.00 of glam on the Zen 3 host, BENCHMARKS.md, 44).
-            Node::Mul(a, b) if self.doubled(a, b).is_some() => {
-                ops.add += 1;
-                let x = self.doubled(a, b).unwrap_or(a);
-                let (e, _) = self.render(x, ops);
-                (
-                    ast::binary(e.clone(), BinOp::Add(Default::default()), e),
-                    ADD,
-                )
             }
             Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
                 let (prec, op) = match node {

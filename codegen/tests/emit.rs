@@ -634,38 +634,6 @@ pub fn near_constant_probe(a: Scalar) -> Scalar {
     }
 }
 
-/// 2 x is written x + x where x is an input or a name (the same value, bit for bit, a sum in
-/// place of a product: BENCHMARKS.md, 44), and stays a product of an expression, which x + x
-/// would write twice; the operation count follows what is written.
-#[test]
-fn a_product_by_two_of_a_name_is_written_as_a_sum() {
-    let probe = "
-/// 2 a b, and 2 (a b + 1).
-#[row(1)]
-pub fn double_probe(a: Scalar, b: Scalar) -> Scalar {
-    2 * a * b + 2 * (a * b + 1)
-}
-";
-    let dir = scratch("double");
-    let spec = spec_with(&dir, "double.qspec", probe);
-    let src = emit_probes(&dir, "f64", &spec, "double_probe");
-    let body = function_body(&src, "double_probe");
-    assert!(
-        body.contains("(a + a) * b") || body.contains("(b + b) * a"),
-        "2 a b as (a + a) b or (b + b) a:\n{body}"
-    );
-    assert!(
-        body.contains("2.0 * (a * b + 1.0)"),
-        "2 (a b + 1) a product:\n{body}"
-    );
-    assert!(
-        src.contains("Operations after CSE: 6 (3 mul, 3 add/sub)"),
-        "the count of what is written:\n{src}"
-    );
-    std::fs::write(dir.join("double.rs"), &src).unwrap_or_else(|e| panic!("double.rs: {e}"));
-    compile(&dir, "double.rs", "lib");
-}
-
 #[test]
 fn work_that_no_call_waits_for_comes_after_the_branch_of_a_call() {
     let probe = "
