@@ -862,7 +862,7 @@ impl Emitter<'_> {
                     level
                 }
             };
-            topo.sort_by_key(key);
+            topo.sort_by_cached_key(key);
         }
 
         let mut stmts = Vec::new();
