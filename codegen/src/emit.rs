@@ -418,7 +418,7 @@ const STD_CONSTANTS: [(&str, f64, usize); 19] = [
 
 /// Whether clippy's `approx_constant` takes the literal `text` for one of the constants: longer
 /// than the constant's fewest digits, and a prefix of its decimal or that decimal rounded to as
-/// many places (`0.785398` for π/4, which f32's value next to it, 1647099/2^21, is written as).
+/// many places (`0.785398` for π/4: the shortest f32 decimal of 1647099/2^21, π/4 to 21 bits).
 fn spells_a_constant(text: &str) -> bool {
     STD_CONSTANTS.iter().any(|&(_, c, digits)| {
         text.len() > digits
@@ -821,8 +821,11 @@ impl Emitter<'_> {
         // 26). The operands of a node at a higher level than theirs are bound by name, so
         // that they are computed before the call instead of inside the expression after it.
         let mut levels: FastMap<Id, u32> = FastMap::default();
+        let mut calling: FastSet<Id> = FastSet::default();
         for &id in &topo {
-            self.level(id, &in_s, &extra, &mut levels);
+            if self.level(id, &in_s, &extra, &mut levels) {
+                calling.insert(id);
+            }
         }
         if levels.values().any(|&l| l > 0) {
             for &id in &topo {
@@ -855,8 +858,7 @@ impl Emitter<'_> {
             // stays before a call of level 2 (found in review: it moved after glibc's atan).
             let key = |id: &Id| {
                 let level = levels[id];
-                if level < max_level && !feeds_higher.contains(id) && !self.calls_itself(*id, &in_s)
-                {
+                if level < max_level && !feeds_higher.contains(id) && !calling.contains(id) {
                     max_level + 1
                 } else {
                     level
@@ -1322,14 +1324,15 @@ impl Emitter<'_> {
 
     /// The number of library calls on the longest path to `id` within the region `in_s`
     /// (nodes bound before it count 0); a branch whose arms call one counts as a call. Its
-    /// operands' levels are in `levels` (the region's topological order).
+    /// operands' levels are in `levels` (the region's topological order). Whether `id` itself
+    /// calls (`calls_itself`).
     fn level(
         &self,
         id: Id,
         in_s: &FastMap<Id, usize>,
         extra: &FastMap<Id, Vec<Id>>,
         levels: &mut FastMap<Id, u32>,
-    ) {
+    ) -> bool {
         let below = self
             .scheduled_operands(id, extra)
             .iter()
@@ -1339,6 +1342,7 @@ impl Emitter<'_> {
             .unwrap_or(0);
         let calls = self.calls_itself(id, in_s);
         levels.insert(id, below + u32::from(calls));
+        calls
     }
 
     /// Whether `id` is a library call, or a branch whose arms call one (outside `in_s`).
