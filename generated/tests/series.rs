@@ -325,16 +325,10 @@ fn atan2_dd(y: f64, x: f64) -> Dd {
         c = mul(add(c, Dd(-sn.0, -sn.1)), add(c, sn));
         sn = two_sc;
     }
-    let num = add(mul(Dd(y, 0.0), c), Dd(-1.0, 0.0).scale(mul(Dd(x, 0.0), sn)));
+    let xs = mul(Dd(x, 0.0), sn);
+    let num = add(mul(Dd(y, 0.0), c), Dd(-xs.0, -xs.1));
     let den = x * c.0 + y * sn.0;
     two_sum(t0, num.0 / den)
-}
-
-impl Dd {
-    /// a times this, for a = ±1 or a power of two (exact).
-    fn scale(self, a: Dd) -> Dd {
-        Dd(self.0 * a.0, self.1 * a.0)
-    }
 }
 
 /// The bound of `atan2_upper` in ulps of the angle θ, in either type (u = 2^-53 in f64, 2^-24
@@ -351,7 +345,8 @@ impl Dd {
 ///   0.95u, plus half an ulp of θ for the last sum; ulp(θ) >= u/2 (θ >= 0.46 > 1/4, where it
 ///   is u/2 below θ = 1/2): 2.4.
 ///
-/// Both within 2.4; measured 1.57 in f64 and 1.24 in f32.
+/// Both within 2.4; measured 1.27 in f64 and 1.24 in f32 on these inputs (a wider sweep near
+/// y = |x|/2 found 1.60 in f64).
 const ATAN_BOUND: f64 = 2.4;
 
 /// The angle's x values against y = 1: across five decades each way of x/y, and around the
