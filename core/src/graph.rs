@@ -143,11 +143,35 @@ impl Graph {
     /// Whether `c·x` should be formed rather than `c·y`, for a power of two c and factors x, y:
     /// c goes with the factor behind fewer function calls and branches, so that the product by
     /// c does not wait for the other (step's (h/4)·‖ω‖ rather than (‖ω‖/4)·h); between factors
-    /// behind as many, with the later-built one, so that 2xy is (2y)·x wherever it occurs and
+    /// behind as many, with the later-built one, so that 2xy is (2y)·x wherever it is met
+    /// before either doubled factor exists (`moved_scale` keeps the form met first after) and
     /// the doubled factors are shared (rotate's 2s(v × p) and 2v × (v × p) share 2(v × p)).
     fn scale_first(&self, x: Id, y: Id) -> bool {
         let (dx, dy) = (self.depth[x.0 as usize], self.depth[y.0 as usize]);
         dx < dy || (dx == dy && x > y)
+    }
+
+    /// `(c·x)·y` written as `(c·y)·x`, for a power of two `c`, where that form is the one to
+    /// take (`None` keeps `(c·x)·y`): c goes with the factor behind fewer calls and branches.
+    /// Between factors behind as many, `(c·y)·x` built before is returned, and where `c·y`
+    /// exists but that product does not, `(c·x)·y` stays as written: both doubled factors are
+    /// formed, and the form met first is kept (to_rotation_matrix's 2x·y, 2x·z and 2y·z, with
+    /// 2x, 2y and 2z all formed: BENCHMARKS.md, 44). Otherwise `scale_first` decides, and
+    /// `c·y` is formed if it picks `y`.
+    fn moved_scale(&mut self, c: Rational, y: Id, x: Id) -> Option<Id> {
+        let c = self.constant(c);
+        if self.depth[x.0 as usize] == self.depth[y.0 as usize] {
+            let formed = [Node::Mul(c, y), Node::Mul(y, c)];
+            if let Some(&cy) = formed.iter().find_map(|n| self.index.get(n)) {
+                let product = [Node::Mul(cy, x), Node::Mul(x, cy)];
+                return product.iter().find_map(|n| self.index.get(n)).copied();
+            }
+        }
+        if self.scale_first(y, x) {
+            let cy = self.mul(c, y);
+            return Some(self.mul(cy, x));
+        }
+        None
     }
 
     /// Interns `n`, unless its commuted form `swapped` exists already: `a + b` and `b + a` are
@@ -320,21 +344,16 @@ impl Graph {
         // scaling by a power of two does not round (unless it overflows).
         if self.as_const(b).is_none() && self.split_pow2(b).is_none() {
             if let Some((c, x)) = self.split_pow2(a) {
-                if self.scale_first(b, x) {
-                    let c = self.constant(c);
-                    let cb = self.mul(c, b);
-                    return self.mul(cb, x);
+                if let Some(id) = self.moved_scale(c, b, x) {
+                    return id;
                 }
             }
         }
         if self.as_const(a).is_none() && self.split_pow2(a).is_none() {
             if let Some((c, y)) = self.split_pow2(b) {
-                let c = self.constant(c);
-                return if self.scale_first(a, y) {
-                    let ca = self.mul(c, a);
-                    self.mul(ca, y)
-                } else {
-                    self.commutative(Node::Mul(b, a), Node::Mul(a, b))
+                return match self.moved_scale(c, a, y) {
+                    Some(id) => id,
+                    None => self.commutative(Node::Mul(b, a), Node::Mul(a, b)),
                 };
             }
         }
@@ -591,5 +610,42 @@ mod tests {
         assert_eq!(first, second);
         let [a, b] = factors(&g, first);
         assert!([a, b].into_iter().any(|f| scaled(&g, f, two) == Some(y)));
+    }
+
+    #[test]
+    fn with_both_factors_doubled_already_a_product_keeps_the_form_met_first() {
+        let two = Rational::int(2);
+        for x_scaled in [true, false] {
+            let mut g = Graph::new();
+            let x = g.input(0, 0);
+            let y = g.input(0, 1);
+            let c = g.constant(two);
+            let cx = g.mul(c, x);
+            let cy = g.mul(c, y);
+            // Both 2x and 2y are formed: the product is built as written, and the other
+            // form of it, met later, is the same node.
+            let (first, second) = if x_scaled {
+                (g.mul(cx, y), g.mul(x, cy))
+            } else {
+                (g.mul(x, cy), g.mul(cx, y))
+            };
+            assert_eq!(first, second);
+            let [a, b] = factors(&g, first);
+            let doubled = if x_scaled { x } else { y };
+            assert!(
+                [a, b]
+                    .into_iter()
+                    .any(|f| scaled(&g, f, two) == Some(doubled)),
+                "{:?} * {:?} (x scaled: {x_scaled})",
+                g.node(a),
+                g.node(b)
+            );
+            // Behind a call, a factor still gives the power of two to the other, formed or not.
+            let len = g.call(Func::Sqrt, vec![y]);
+            let cl = g.mul(c, len);
+            let product = g.mul(cl, x);
+            let [a, b] = factors(&g, product);
+            assert!([a, b].into_iter().any(|f| scaled(&g, f, two) == Some(x)));
+        }
     }
 }
