@@ -99,6 +99,8 @@ pub struct Graph {
     /// Per node, the number of function calls and branches on its longest path from the
     /// inputs (a branch's arms included).
     depth: Vec<u32>,
+    /// Per node, whether a node built after it reads it.
+    used: Vec<bool>,
 }
 
 impl Graph {
@@ -134,7 +136,11 @@ impl Graph {
             .max();
         let own = u32::from(matches!(n, Node::Call(..) | Node::Branch { .. }));
         let depth = below.unwrap_or(0) + own;
+        for o in n.all_operands() {
+            self.used[o.0 as usize] = true;
+        }
         self.depth.push(depth);
+        self.used.push(false);
         self.nodes.push(n.clone());
         self.index.insert(n, id);
         id
@@ -143,24 +149,26 @@ impl Graph {
     /// Whether `c·x` should be formed rather than `c·y`, for a power of two c and factors x, y:
     /// c goes with the factor behind fewer function calls and branches, so that the product by
     /// c does not wait for the other (step's (h/4)·‖ω‖ rather than (‖ω‖/4)·h); between factors
-    /// behind as many, with the later-built one, so that 2xy is (2y)·x wherever it is met
-    /// before either doubled factor exists (`moved_scale` keeps the form met first after) and
-    /// the doubled factors are shared (rotate's 2s(v × p) and 2v × (v × p) share 2(v × p)).
+    /// behind as many, with the later-built one, so that 2xy is one node, (2y)·x, wherever it
+    /// is met before the other doubled factor is in use (`moved_scale`), and 2s·(v × p) is
+    /// (2(v × p))·s, the 2 on each component's difference (rotate_as_written).
     fn scale_first(&self, x: Id, y: Id) -> bool {
         let (dx, dy) = (self.depth[x.0 as usize], self.depth[y.0 as usize]);
         dx < dy || (dx == dy && x > y)
     }
 
-    /// `(c·x)·y` written as `(c·y)·x`, for a power of two `c`, where that form is the one to
-    /// take (`None` keeps `(c·x)·y`): c goes with the factor behind fewer calls and branches.
-    /// Between factors behind as many, `(c·y)·x` built before is returned, and where `c·y`
-    /// exists but that product does not, `(c·x)·y` stays as written: both doubled factors are
-    /// formed, and the form met first is kept (to_rotation_matrix's 2x·y, 2x·z and 2y·z, with
-    /// 2x, 2y and 2z all formed: BENCHMARKS.md, 44). Otherwise `scale_first` decides, and
-    /// `c·y` is formed if it picks `y`.
-    fn moved_scale(&mut self, c: Rational, y: Id, x: Id) -> Option<Id> {
+    /// `(c·x)·y` (the node `cx`) written as `(c·y)·x`, for a power of two `c`, where that form
+    /// is the one to take (`None` keeps `(c·x)·y`): c goes with the factor behind fewer calls
+    /// and branches. Between factors behind as many, where `c·y` exists and `c·x` is in use
+    /// already (read by another node), `(c·y)·x` built before is returned, and otherwise
+    /// `(c·x)·y` stays as written: both doubled factors are formed for other products, and the
+    /// form met first is kept (to_rotation_matrix's 2x·y, 2x·z and 2y·z, after 2x·x, 2y·y and
+    /// 2z·z: BENCHMARKS.md, 44). Where `c·x` is not in use yet, moving c keeps it from being
+    /// formed for this product alone (2y·y + 2x·y takes 2y·y and 2y·x: no 2x).
+    /// Otherwise `scale_first` decides, and `c·y` is formed if it picks `y`.
+    fn moved_scale(&mut self, c: Rational, y: Id, x: Id, cx: Id) -> Option<Id> {
         let c = self.constant(c);
-        if self.depth[x.0 as usize] == self.depth[y.0 as usize] {
+        if self.depth[x.0 as usize] == self.depth[y.0 as usize] && self.used[cx.0 as usize] {
             let formed = [Node::Mul(c, y), Node::Mul(y, c)];
             if let Some(&cy) = formed.iter().find_map(|n| self.index.get(n)) {
                 let product = [Node::Mul(cy, x), Node::Mul(x, cy)];
@@ -340,18 +348,18 @@ impl Graph {
                 }
             }
         }
-        // (c·x)·y with c a power of two: c goes with the factor `scale_first` picks. Exact:
-        // scaling by a power of two does not round (unless it overflows).
+        // (c·x)·y with c a power of two: c goes with the factor `moved_scale` picks. The same
+        // value, unless c·x or c·y overflows or is subnormal (c < 1) where the other is not.
         if self.as_const(b).is_none() && self.split_pow2(b).is_none() {
             if let Some((c, x)) = self.split_pow2(a) {
-                if let Some(id) = self.moved_scale(c, b, x) {
+                if let Some(id) = self.moved_scale(c, b, x, a) {
                     return id;
                 }
             }
         }
         if self.as_const(a).is_none() && self.split_pow2(a).is_none() {
             if let Some((c, y)) = self.split_pow2(b) {
-                return match self.moved_scale(c, a, y) {
+                return match self.moved_scale(c, a, y, b) {
                     Some(id) => id,
                     None => self.commutative(Node::Mul(b, a), Node::Mul(a, b)),
                 };
@@ -622,8 +630,10 @@ mod tests {
             let c = g.constant(two);
             let cx = g.mul(c, x);
             let cy = g.mul(c, y);
-            // Both 2x and 2y are formed: the product is built as written, and the other
-            // form of it, met later, is the same node.
+            g.mul(cx, x);
+            g.mul(cy, y);
+            // Both 2x and 2y are formed and in use: the product is built as written, and the
+            // other form of it, met later, is the same node.
             let (first, second) = if x_scaled {
                 (g.mul(cx, y), g.mul(x, cy))
             } else {
@@ -647,5 +657,28 @@ mod tests {
             let [a, b] = factors(&g, product);
             assert!([a, b].into_iter().any(|f| scaled(&g, f, two) == Some(x)));
         }
+    }
+
+    #[test]
+    fn a_power_of_two_is_not_given_to_a_factor_formed_for_one_product_alone() {
+        // 2y·y, then (2x)·y with 2x read by nothing else: (2y)·x, which forms no 2x.
+        let two = Rational::int(2);
+        let mut g = Graph::new();
+        let x = g.input(0, 0);
+        let y = g.input(0, 1);
+        let c = g.constant(two);
+        let cy = g.mul(c, y);
+        let square = g.mul(cy, y);
+        let cx = g.mul(c, x);
+        let product = g.mul(cx, y);
+        let [a, b] = factors(&g, product);
+        assert!(
+            [a, b].into_iter().any(|f| f == cy),
+            "{:?} * {:?}",
+            g.node(a),
+            g.node(b)
+        );
+        let reachable = g.reachable(&[square, product]);
+        assert!(!reachable[cx.0 as usize]);
     }
 }
