@@ -328,20 +328,21 @@ impl Body {
 
 /// Emits the statements computing `outputs` from the parameters.
 pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar: Scalar) -> Body {
-    let mut em = Emitter {
-        g,
-        scalar,
-        names: FastMap::default(),
-        inputs: FastMap::default(),
-        counter: 0,
-        cold_count: 0,
-        funcs: BTreeSet::new(),
-        negated_comparison: false,
-        facts: FastMap::default(),
-        constants: Constants::of(g, scalar),
-        inputs_read: BTreeSet::new(),
-        shared_below: FastMap::default(),
-    };
+    emit_bound(g, outputs, params, layout, scalar, &[])
+}
+
+/// [`emit`], with the nodes of `bound` already computed, each in the variable named (the
+/// code reads it and does not compute the node again).
+pub fn emit_bound(
+    g: &Graph,
+    outputs: &[Id],
+    params: &[Param],
+    layout: Layout,
+    scalar: Scalar,
+    bound: &[(Id, Ident)],
+) -> Body {
+    let mut em = Emitter::new(g, scalar);
+    em.names.extend(bound.iter().cloned());
     // Every component named first; once the body is emitted, those it reads are bound.
     em.destructure(params, layout, &|_| true);
     let (body, exprs, ops) = em.region(outputs);
@@ -355,6 +356,13 @@ pub fn emit(g: &Graph, outputs: &[Id], params: &[Param], layout: Layout, scalar:
         body,
         exprs,
     }
+}
+
+/// The node that `id` stands for in the code of `scalar`: through the outputs of branches
+/// whose conditions the type decides (a formula chosen by type, `single_precision()`) and
+/// `&` and `|` with an operand the type decides.
+pub fn resolve_for(g: &Graph, id: Id, scalar: Scalar) -> Id {
+    Emitter::new(g, scalar).resolve(id)
 }
 
 struct Emitter<'g> {
@@ -561,7 +569,24 @@ fn ident(s: &str) -> Ident {
     Ident::new(s, Span::call_site())
 }
 
-impl Emitter<'_> {
+impl<'g> Emitter<'g> {
+    fn new(g: &'g Graph, scalar: Scalar) -> Emitter<'g> {
+        Emitter {
+            g,
+            scalar,
+            names: FastMap::default(),
+            inputs: FastMap::default(),
+            counter: 0,
+            cold_count: 0,
+            funcs: BTreeSet::new(),
+            negated_comparison: false,
+            facts: FastMap::default(),
+            constants: Constants::of(g, scalar),
+            inputs_read: BTreeSet::new(),
+            shared_below: FastMap::default(),
+        }
+    }
+
     /// `let [q_s, q_x, ..] = q;` for each parameter, naming the components that `read` accepts
     /// (as parameter and storage index; `_` for the others), and recording their names for the
     /// code that reads them.

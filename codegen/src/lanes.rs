@@ -19,6 +19,14 @@
 //! of subtraction in IEEE 754) or `x + y` as `x - (-y)`, the negation by flipping the sign bit.
 //! Negations in the tree become sign flips of the lanes they apply to. (NaN results may differ
 //! in their sign bit, which nothing defines.)
+//!
+//! A *guarded* form is the likely arm of an `unlikely` branch (normalize's in-range arm): its
+//! leaves may also be quotients, and its factors *splats*, values that every lane computes
+//! alike from sums of four lanes in two pairs, constants, square roots and arithmetic
+//! ([`is_splat`]). A sum of four lanes takes two shuffles: each lane adds its pair partner's
+//! term, then the other pair's sum, so that every lane holds (a + b) + (c + d), the scalar
+//! code's sum with the operands of each sum perhaps swapped. The condition is scalar code that
+//! reads such sums from lane 0; the rare arm is the scalar code, in a function out of line.
 
 use std::collections::BTreeMap;
 
@@ -27,9 +35,10 @@ use quote::{format_ident, quote, ToTokens};
 
 use quatspec_core::graph::{Graph, Id, Node};
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{Param, Type};
+use quatspec_core::model::{Func, Param, Type};
+use quatspec_core::rational::Rational;
 
-use crate::{emit, Scalar};
+use crate::{ast, emit, Scalar};
 
 /// Where the lanes of a factor vector come from: a quaternion parameter (lane k of the loaded
 /// vector is its storage index k) or the values the scalar code computes first, gathered into
@@ -38,6 +47,8 @@ use crate::{emit, Scalar};
 enum Source {
     Param(u16),
     Computed,
+    /// A value the vector code computes in all four lanes ([`is_splat`]).
+    Splat(Id),
 }
 
 /// One lane's factor: a component of a quaternion parameter or a computed value.
@@ -45,6 +56,7 @@ enum Source {
 enum Factor {
     Param(u16, u16),
     Computed(Id),
+    Splat(Id),
 }
 
 impl Factor {
@@ -52,6 +64,7 @@ impl Factor {
         match self {
             Factor::Param(p, _) => Source::Param(p),
             Factor::Computed(_) => Source::Computed,
+            Factor::Splat(id) => Source::Splat(id),
         }
     }
 }
@@ -59,6 +72,8 @@ impl Factor {
 /// One lane's tree.
 enum Lane {
     Mul(Factor, Factor),
+    /// A quotient, in a guarded form only ([`guarded`]).
+    Div(Factor, Factor),
     Value(Factor),
     Add(Box<Lane>, Box<Lane>),
     Sub(Box<Lane>, Box<Lane>),
@@ -70,10 +85,11 @@ type Vector = (Source, [Factor; 4]);
 
 /// The four lanes' trees merged: per node, which lanes negate its value.
 enum Tree {
-    /// A factor vector (`y: None`) or the product of two.
+    /// A factor vector (`y: None`) or the product of two (their quotient x / y with `div`).
     Leaf {
         x: Vector,
         y: Option<Vector>,
+        div: bool,
         neg: [bool; 4],
     },
     /// `l + r` in the lanes where `sub` is false, `l - r` where it is true.
@@ -92,6 +108,8 @@ pub struct LaneOps {
     pub products: usize,
     pub sums: usize,
     pub sign_flips: usize,
+    pub divisions: usize,
+    pub square_roots: usize,
 }
 
 /// A function's results as one tree over four lanes.
@@ -99,16 +117,44 @@ pub struct LaneForm {
     tree: Tree,
     /// The computed values, by lane of their vector.
     computed: Vec<(Id, u16)>,
+    /// For a guarded form, the branch whose likely arm the tree is.
+    guard: Option<Guard>,
+}
+
+/// The results are those of an `unlikely` branch: its rare arm runs as scalar code, out of
+/// line, and the likely one is the lane form.
+struct Guard {
+    cond: Id,
+    /// The rare arm's values, in storage order.
+    then: Vec<Id>,
+}
+
+impl LaneForm {
+    /// Whether the form is a branch's likely arm, the other arm scalar code ([`guarded`]).
+    pub fn is_guarded(&self) -> bool {
+        self.guard.is_some()
+    }
+}
+
+/// How the lanes of a tree are read: whether splats and quotients may be leaves (in a guarded
+/// form, which also looks through the branches a formula takes by type).
+#[derive(Clone, Copy)]
+struct Reading<'a> {
+    g: &'a Graph,
+    params: &'a [Param],
+    splats: bool,
 }
 
 /// A factor: a quaternion parameter's component, possibly negated ((-x) y = -(x y), bit for
 /// bit), or any other value, computed by the scalar code.
-fn factor(g: &Graph, id: Id, params: &[Param]) -> (Factor, bool) {
+fn factor(r: Reading, id: Id) -> (Factor, bool) {
+    let (g, params) = (r.g, r.params);
+    let id = if r.splats { resolve(g, id) } else { id };
     let mut inner = id;
     let mut neg = false;
     while let Node::Neg(a) = g.node(inner) {
         neg = !neg;
-        inner = *a;
+        inner = if r.splats { resolve(g, *a) } else { *a };
     }
     match g.node(inner) {
         Node::Input { param, index }
@@ -118,27 +164,41 @@ fn factor(g: &Graph, id: Id, params: &[Param]) -> (Factor, bool) {
         {
             (Factor::Param(*param, *index), neg)
         }
+        _ if r.splats && is_splat(g, id, params, 0) => (Factor::Splat(id), false),
         _ => (Factor::Computed(id), false),
     }
 }
 
-fn lane(g: &Graph, id: Id, params: &[Param], depth: usize) -> Option<Lane> {
+/// The node `id` stands for in the f32 code (the only type with lane forms): through the
+/// branches a formula takes by type.
+fn resolve(g: &Graph, id: Id) -> Id {
+    emit::resolve_for(g, id, Scalar::F32)
+}
+
+fn lane(r: Reading, id: Id, depth: usize) -> Option<Lane> {
     // The trees of interest are small; a deep one is not a lane form worth the shuffles.
     if depth > 8 {
         return None;
     }
-    let sub = |a: Id| lane(g, a, params, depth + 1).map(Box::new);
+    let g = r.g;
+    let id = if r.splats { resolve(g, id) } else { id };
+    let sub = |a: Id| lane(r, a, depth + 1).map(Box::new);
     let signed = |l: Lane, neg: bool| if neg { Lane::Neg(Box::new(l)) } else { l };
     Some(match g.node(id) {
         Node::Mul(a, b) => {
-            let ((x, nx), (y, ny)) = (factor(g, *a, params), factor(g, *b, params));
+            let ((x, nx), (y, ny)) = (factor(r, *a), factor(r, *b));
             signed(Lane::Mul(x, y), nx != ny)
+        }
+        // (-x) / y = x / (-y) = -(x / y), bit for bit.
+        Node::Div(a, b) if r.splats => {
+            let ((x, nx), (y, ny)) = (factor(r, *a), factor(r, *b));
+            signed(Lane::Div(x, y), nx != ny)
         }
         Node::Add(a, b) => Lane::Add(sub(*a)?, sub(*b)?),
         Node::Sub(a, b) => Lane::Sub(sub(*a)?, sub(*b)?),
         Node::Neg(a) => Lane::Neg(sub(*a)?),
         _ => {
-            let (x, neg) = factor(g, id, params);
+            let (x, neg) = factor(r, id);
             signed(Lane::Value(x), neg)
         }
     })
@@ -170,6 +230,7 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
             Some(Tree::Leaf {
                 x: (x0.source(), x),
                 y: None,
+                div: false,
                 neg,
             })
         }
@@ -193,6 +254,28 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
             Some(Tree::Leaf {
                 x: (px, x),
                 y: Some((py, y)),
+                div: false,
+                neg,
+            })
+        }
+        // A quotient's operands keep their order.
+        Lane::Div(x0, y0) => {
+            let (px, py) = (x0.source(), y0.source());
+            let mut x = [*x0; 4];
+            let mut y = [*y0; 4];
+            for (k, node) in nodes.iter().enumerate() {
+                match node {
+                    Lane::Div(a, b) if (a.source(), b.source()) == (px, py) => {
+                        x[k] = *a;
+                        y[k] = *b;
+                    }
+                    _ => return None,
+                }
+            }
+            Some(Tree::Leaf {
+                x: (px, x),
+                y: Some((py, y)),
+                div: true,
                 neg,
             })
         }
@@ -256,12 +339,162 @@ impl Tree {
 
 /// The lane (storage index or place in the computed vector) of each of a vector's factors.
 fn indices(v: &Vector, computed: &[(Id, u16)]) -> [u16; 4] {
-    v.1.map(|f| match f {
-        Factor::Param(_, i) => i,
-        Factor::Computed(id) => computed
-            .iter()
-            .find(|(c, _)| *c == id)
-            .map_or(0, |(_, lane)| *lane),
+    let mut out = [0, 1, 2, 3];
+    for (k, f) in v.1.iter().enumerate() {
+        out[k] = match *f {
+            Factor::Param(_, i) => i,
+            Factor::Computed(id) => computed
+                .iter()
+                .find(|(c, _)| *c == id)
+                .map_or(0, |(_, lane)| *lane),
+            // A splat holds its value in every lane.
+            Factor::Splat(_) => k as u16,
+        };
+    }
+    out
+}
+
+/// A sum of four terms in two pairs, (a + b) + (c + d) in any order of each sum's operands,
+/// where each term is a lane of one factor vector or of the product of two (`q.s * q.s`, ...,
+/// or a.s * b.s, ...): the vector code forms the terms in their lanes, adds to each lane its
+/// pair partner's (one shuffle), then the other pair's sum (one more), and every lane holds
+/// (a + b) + (c + d), bit for bit the scalar sum (x + y = y + x exactly). Its terms' lanes and
+/// each lane's partner.
+struct HSum {
+    terms: Tree,
+    partner: [u16; 4],
+}
+
+fn hsum(g: &Graph, id: Id, params: &[Param]) -> Option<HSum> {
+    let id = resolve(g, id);
+    let Node::Add(l, r) = g.node(id) else {
+        return None;
+    };
+    let halves = [resolve(g, *l), resolve(g, *r)].map(|h| match g.node(h) {
+        Node::Add(a, b) => Some([*a, *b]),
+        _ => None,
+    });
+    let [Some([a, b]), Some([c, d])] = halves else {
+        return None;
+    };
+    let plain = Reading {
+        g,
+        params,
+        splats: false,
+    };
+    // Each term in the lane of its factor from the first parameter it reads (the lowest
+    // storage index where both are from one parameter): a dot product's terms need no shuffle.
+    let mut at: [Option<Lane>; 4] = [None, None, None, None];
+    let mut lane_of = [0u16; 4];
+    for (t, &term) in [a, b, c, d].iter().enumerate() {
+        let l = lane(plain, resolve(g, term), 7)?;
+        let (inner, _) = strip(&l);
+        let k = match inner {
+            Lane::Mul(Factor::Param(p, i), Factor::Param(q, j)) => match p.cmp(q) {
+                std::cmp::Ordering::Less => *i,
+                std::cmp::Ordering::Greater => *j,
+                std::cmp::Ordering::Equal => (*i).min(*j),
+            },
+            Lane::Value(Factor::Param(_, i)) => *i,
+            _ => return None,
+        };
+        if at[k as usize].is_some() {
+            return None;
+        }
+        lane_of[t] = k;
+        at[k as usize] = Some(l);
+    }
+    let [Some(l0), Some(l1), Some(l2), Some(l3)] = &at else {
+        return None;
+    };
+    let terms = merge([l0, l1, l2, l3])?;
+    let mut partner = [0u16; 4];
+    for (x, y) in [(0, 1), (2, 3)] {
+        partner[lane_of[x] as usize] = lane_of[y];
+        partner[lane_of[y] as usize] = lane_of[x];
+    }
+    Some(HSum { terms, partner })
+}
+
+/// A splat: a value the vector code computes in all four lanes, from a sum of four lanes
+/// ([`HSum`]), integer constants (exact in f32), and the square roots, sums, differences,
+/// products, quotients and negations of splats: the same IEEE 754 operations in every lane as
+/// the scalar code's, so the same bits.
+fn is_splat(g: &Graph, id: Id, params: &[Param], depth: usize) -> bool {
+    if depth > 8 {
+        return false;
+    }
+    let id = resolve(g, id);
+    if hsum(g, id, params).is_some() {
+        return true;
+    }
+    let sub = |a: &Id| is_splat(g, *a, params, depth + 1);
+    match g.node(id) {
+        Node::Const(r) => splat_constant(*r).is_some(),
+        Node::Call(Func::Sqrt, args) => args.len() == 1 && sub(&args[0]),
+        Node::Neg(a) => sub(a),
+        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => sub(a) && sub(b),
+        _ => false,
+    }
+}
+
+/// An integer constant that f32 holds exactly, as its value.
+fn splat_constant(r: Rational) -> Option<f32> {
+    (r.den() == 1 && r.num().abs() <= 1 << 24).then(|| r.num() as f32)
+}
+
+/// The guarded lane form of `outputs`: the values of one `unlikely` branch, whose likely arm
+/// is a lane form of parameters and splats ([`is_splat`]), with quotients among its leaves
+/// (normalize's in-range arm, q / ‖q‖). The condition and the rare arm are scalar code; the
+/// sums of four lanes that the condition reads are computed as splats before it, and read
+/// from lane 0.
+fn guarded(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm> {
+    let outs: Vec<Id> = outputs.iter().map(|&o| resolve(g, o)).collect();
+    let Node::Proj(b, _) = g.node(outs[0]) else {
+        return None;
+    };
+    let Node::Branch {
+        cond,
+        then,
+        els,
+        cold: true,
+    } = g.node(*b)
+    else {
+        return None;
+    };
+    let mut arms = (Vec::new(), Vec::new());
+    for &o in &outs {
+        match g.node(o) {
+            Node::Proj(b2, i) if b2 == b => {
+                arms.0.push(then[*i as usize]);
+                arms.1.push(els[*i as usize]);
+            }
+            _ => return None,
+        }
+    }
+    let reading = Reading {
+        g,
+        params,
+        splats: true,
+    };
+    let lanes: Vec<Lane> = arms
+        .1
+        .iter()
+        .map(|&o| lane(reading, o, 0))
+        .collect::<Option<_>>()?;
+    let tree = merge([&lanes[0], &lanes[1], &lanes[2], &lanes[3]])?;
+    let mut computed = false;
+    tree.vectors(&mut |v| computed |= v.0 == Source::Computed);
+    if computed || !tree.has_product() {
+        return None;
+    }
+    Some(LaneForm {
+        tree,
+        computed: Vec::new(),
+        guard: Some(Guard {
+            cond: *cond,
+            then: arms.0,
+        }),
     })
 }
 
@@ -296,9 +529,17 @@ pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm
     if outputs.len() != 4 || clashes(params) {
         return None;
     }
+    if let Some(form) = guarded(g, outputs, params) {
+        return Some(form);
+    }
+    let reading = Reading {
+        g,
+        params,
+        splats: false,
+    };
     let lanes: Vec<Lane> = outputs
         .iter()
-        .map(|&o| lane(g, o, params, 0))
+        .map(|&o| lane(reading, o, 0))
         .collect::<Option<_>>()?;
     let tree = merge([&lanes[0], &lanes[1], &lanes[2], &lanes[3]])?;
     if !matches!(tree, Tree::Bin { .. }) || !tree.has_product() {
@@ -328,7 +569,11 @@ pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm
         }
     }
     let computed = best.map(|(_, c)| c).unwrap_or_default();
-    Some(LaneForm { tree, computed })
+    Some(LaneForm {
+        tree,
+        computed,
+        guard: None,
+    })
 }
 
 /// Every way to place `n` ≤ 4 values in distinct lanes of four, in lexicographic order.
@@ -353,6 +598,7 @@ fn permutations(n: usize) -> Vec<Vec<u16>> {
 }
 
 struct Writer<'a> {
+    g: &'a Graph,
     params: &'a [Param],
     computed: &'a [(Id, u16)],
     stmts: Vec<TokenStream>,
@@ -360,6 +606,8 @@ struct Writer<'a> {
     loaded: BTreeMap<Source, Ident>,
     /// The sign flips made, by vector and mask.
     flipped: BTreeMap<(String, [bool; 4]), Ident>,
+    /// The splats computed, by node.
+    splats: BTreeMap<Id, Ident>,
     counter: usize,
     ops: LaneOps,
 }
@@ -380,7 +628,9 @@ impl Writer<'_> {
                 let name = &self.params[p as usize].name;
                 (format_ident!("{name}"), format_ident!("{name}_v"))
             }
-            Source::Computed => (format_ident!("computed"), format_ident!("computed_v")),
+            Source::Computed | Source::Splat(_) => {
+                (format_ident!("computed"), format_ident!("computed_v"))
+            }
         };
         self.stmts
             .push(quote! { let #v = _mm_loadu_ps(#name.as_ptr()); });
@@ -390,6 +640,9 @@ impl Writer<'_> {
 
     /// The vector whose lane k is factor k of `v`.
     fn vector(&mut self, v: &Vector) -> Ident {
+        if let Source::Splat(id) = v.0 {
+            return self.splat(id);
+        }
         let idx = indices(v, self.computed);
         let base = self.load(v.0);
         if idx == [0, 1, 2, 3] {
@@ -398,6 +651,13 @@ impl Writer<'_> {
         if let Some(v) = self.shuffles.get(&(v.0, idx)) {
             return v.clone();
         }
+        let out = self.shuffle(&base, idx);
+        self.shuffles.insert((v.0, idx), out.clone());
+        out
+    }
+
+    /// The vector whose lane k is lane `idx[k]` of `base`.
+    fn shuffle(&mut self, base: &Ident, idx: [u16; 4]) -> Ident {
         // Two bits per lane, lane 3 first: `0b11_11_11_11` broadcasts element 3.
         let [i0, i1, i2, i3] = idx;
         let imm = syn::LitInt::new(
@@ -408,8 +668,81 @@ impl Writer<'_> {
         self.stmts
             .push(quote! { let #out = _mm_shuffle_ps::<#imm>(#base, #base); });
         self.ops.shuffles += 1;
-        self.shuffles.insert((v.0, idx), out.clone());
         out
+    }
+
+    /// The vector of splat `id` ([`is_splat`]) in all four lanes, computed once.
+    fn splat(&mut self, id: Id) -> Ident {
+        let id = resolve(self.g, id);
+        if let Some(v) = self.splats.get(&id) {
+            return v.clone();
+        }
+        let v = if let Some(h) = hsum(self.g, id, self.params) {
+            let terms = self.tree(&h.terms, [false; 4]);
+            let swapped = self.shuffle(&terms, h.partner);
+            let pairs = self.fresh();
+            self.stmts
+                .push(quote! { let #pairs = _mm_add_ps(#terms, #swapped); });
+            // Each lane takes the other pair's sum (from its lowest lane).
+            let other = [0u16, 1, 2, 3].map(|k| {
+                (0..4u16)
+                    .find(|&m| m != k && m != h.partner[k as usize])
+                    .unwrap_or(0)
+            });
+            let crossed = self.shuffle(&pairs, other);
+            let out = self.fresh();
+            self.stmts
+                .push(quote! { let #out = _mm_add_ps(#pairs, #crossed); });
+            self.ops.sums += 2;
+            out
+        } else {
+            let node = self.g.node(id).clone();
+            let out = self.fresh();
+            let stmt = match node {
+                Node::Const(r) => {
+                    let c = splat_constant(r).unwrap_or(f32::NAN);
+                    let lit = syn::LitFloat::new(&format!("{c:?}"), proc_macro2::Span::call_site());
+                    quote! { let #out = _mm_set1_ps(#lit); }
+                }
+                Node::Call(_, args) => {
+                    let a = self.splat(args[0]);
+                    self.ops.square_roots += 1;
+                    quote! { let #out = _mm_sqrt_ps(#a); }
+                }
+                Node::Neg(a) => {
+                    let a = self.splat(a);
+                    self.ops.sign_flips += 1;
+                    quote! { let #out = _mm_xor_ps(#a, _mm_set1_ps(-0.0)); }
+                }
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                    let (x, y) = (self.splat(a), self.splat(b));
+                    match node {
+                        Node::Add(..) => {
+                            self.ops.sums += 1;
+                            quote! { let #out = _mm_add_ps(#x, #y); }
+                        }
+                        Node::Sub(..) => {
+                            self.ops.sums += 1;
+                            quote! { let #out = _mm_sub_ps(#x, #y); }
+                        }
+                        Node::Mul(..) => {
+                            self.ops.products += 1;
+                            quote! { let #out = _mm_mul_ps(#x, #y); }
+                        }
+                        _ => {
+                            self.ops.divisions += 1;
+                            quote! { let #out = _mm_div_ps(#x, #y); }
+                        }
+                    }
+                }
+                // `is_splat` admits no other node.
+                _ => quote! { let #out = _mm_set1_ps(f32::NAN); },
+            };
+            self.stmts.push(stmt);
+            out
+        };
+        self.splats.insert(id, v.clone());
+        v
     }
 
     /// `v` with the sign bit of the lanes in `mask` flipped (itself if none), once per vector
@@ -459,11 +792,18 @@ impl Writer<'_> {
     /// differ in their operation (x - (-y) = x + y), so the two cost one `xorps` or none.
     fn tree(&mut self, t: &Tree, extra: [bool; 4]) -> Ident {
         match t {
-            Tree::Leaf { x, y: None, neg } => {
+            Tree::Leaf {
+                x, y: None, neg, ..
+            } => {
                 let v = self.vector(x);
                 self.flip(v, xor(*neg, extra), matches!(x.0, Source::Param(_)))
             }
-            Tree::Leaf { x, y: Some(y), neg } => {
+            Tree::Leaf {
+                x,
+                y: Some(y),
+                div,
+                neg,
+            } => {
                 let mask = xor(*neg, extra);
                 let (mut a, mut b) = (self.vector(x), self.vector(y));
                 let flipped = |w: &Self, v: &Ident| w.flipped.contains_key(&(v.to_string(), mask));
@@ -476,8 +816,13 @@ impl Writer<'_> {
                     a = self.flip(a, mask, param(x));
                 }
                 let v = self.fresh();
-                self.stmts.push(quote! { let #v = _mm_mul_ps(#a, #b); });
-                self.ops.products += 1;
+                if *div {
+                    self.stmts.push(quote! { let #v = _mm_div_ps(#a, #b); });
+                    self.ops.divisions += 1;
+                } else {
+                    self.stmts.push(quote! { let #v = _mm_mul_ps(#a, #b); });
+                    self.ops.products += 1;
+                }
                 v
             }
             Tree::Bin { l, r, sub, neg } => {
@@ -512,15 +857,20 @@ impl LaneForm {
     /// scalar code of the computed values (if any), then the vector code.
     pub fn sse2_body(&self, g: &Graph, params: &[Param], layout: Layout) -> (TokenStream, LaneOps) {
         let mut w = Writer {
+            g,
             params,
             computed: &self.computed,
             stmts: Vec::new(),
             shuffles: BTreeMap::new(),
             loaded: BTreeMap::new(),
             flipped: BTreeMap::new(),
+            splats: BTreeMap::new(),
             counter: 0,
             ops: LaneOps::default(),
         };
+        if let Some(guard) = &self.guard {
+            return self.guarded_body(guard, w, layout);
+        }
         let v = w.tree(&self.tree, [false; 4]);
         let stmts = w.stmts;
         let prelude = if self.computed.is_empty() {
@@ -563,6 +913,113 @@ impl LaneForm {
         };
         (body, w.ops)
     }
+
+    /// The SSE2 body of a guarded form: the sums of four lanes that its splats need, the
+    /// condition (scalar code reading those sums from lane 0), the rare arm as a call of the
+    /// scalar code out of line, and the vector code of the likely arm. The rare arm returns a
+    /// tuple, made an array by the caller: where it returned the array itself, the compiler
+    /// had it write into the result's place, and the likely arm then stored its vector there
+    /// and loaded it back before storing it where the caller wanted it (normalize f32 in the
+    /// benchmark's loop: 1.06-1.07 of glam).
+    fn guarded_body(&self, guard: &Guard, mut w: Writer, layout: Layout) -> (TokenStream, LaneOps) {
+        let (g, params) = (w.g, w.params);
+        let mut sums = Vec::new();
+        self.tree.vectors(&mut |v| {
+            if let Source::Splat(id) = v.0 {
+                sums_in(g, id, params, &mut sums, 0);
+            }
+        });
+        let bound: Vec<(Id, Ident)> = sums
+            .iter()
+            .enumerate()
+            .map(|(k, &id)| (id, format_ident!("simd_sum{k}")))
+            .collect();
+        let vectors: Vec<Ident> = sums.iter().map(|&id| w.splat(id)).collect();
+        let cond = emit::emit_bound(g, &[guard.cond], params, layout, Scalar::F32, &bound);
+        let (cstmts, cexpr) = cond.into_single();
+        // The rare arm reads the parameters; the condition's discards of them go.
+        let cstmts: Vec<syn::Stmt> = cstmts.into_iter().filter(|s| !ast::is_discard(s)).collect();
+        let cexpr = cexpr.map_or_else(|| quote! { false }, |e| e.to_token_stream());
+        let cond_code = quote! { #(#cstmts)* #cexpr }.to_string();
+        let extract: Vec<TokenStream> = bound
+            .iter()
+            .zip(&vectors)
+            .filter(|((_, name), _)| reads(&cond_code, &name.to_string()))
+            .map(|((_, name), v)| quote! { let #name = _mm_cvtss_f32(#v); })
+            .collect();
+        let pre = std::mem::take(&mut w.stmts);
+        let v = w.tree(&self.tree, [false; 4]);
+        let rest = std::mem::take(&mut w.stmts);
+        let cold = emit::emit(g, &guard.then, params, layout, Scalar::F32);
+        let allow = crate::negated_comparison_allow(cold.negated_comparison);
+        let (cold_stmts, cold_values) = cold.into_parts();
+        let many = (params.len() > 7).then(|| quote! { #[allow(clippy::too_many_arguments)] });
+        let decls: Vec<TokenStream> = params
+            .iter()
+            .map(|p| {
+                let (n, t) = (
+                    format_ident!("{}", p.name),
+                    crate::ty_tokens(p.ty, Scalar::F32),
+                );
+                quote! { #n: #t }
+            })
+            .collect();
+        let args: Vec<Ident> = params.iter().map(|p| format_ident!("{}", p.name)).collect();
+        let body = quote! {
+            use core::arch::x86_64::*;
+            #[cold]
+            #[inline(never)]
+            #allow
+            #many
+            fn cold_arm(#(#decls),*) -> (f32, f32, f32, f32) {
+                #(#cold_stmts)*
+                (#(#cold_values),*)
+            }
+            let mut out = [0.0f32; 4];
+            unsafe {
+                #(#pre)*
+                #(#extract)*
+                #(#cstmts)*
+                if #cexpr {
+                    let values = cold_arm(#(#args),*);
+                    return [values.0, values.1, values.2, values.3];
+                }
+                #(#rest)*
+                _mm_storeu_ps(out.as_mut_ptr(), #v);
+            }
+            out
+        };
+        (body, w.ops)
+    }
+}
+
+/// The sums of four lanes ([`HSum`]) in splat `id`, in the order first met, each once.
+fn sums_in(g: &Graph, id: Id, params: &[Param], out: &mut Vec<Id>, depth: usize) {
+    let id = resolve(g, id);
+    if depth > 8 || out.contains(&id) {
+        return;
+    }
+    if hsum(g, id, params).is_some() {
+        out.push(id);
+        return;
+    }
+    match g.node(id) {
+        Node::Call(_, args) => args
+            .iter()
+            .for_each(|&a| sums_in(g, a, params, out, depth + 1)),
+        Node::Neg(a) => sums_in(g, *a, params, out, depth + 1),
+        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+            sums_in(g, *a, params, out, depth + 1);
+            sums_in(g, *b, params, out, depth + 1);
+        }
+        _ => {}
+    }
+}
+
+/// Whether Rust code (as tokens printed) reads the variable `name`.
+fn reads(code: &str, name: &str) -> bool {
+    code.split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .any(|word| word == name)
 }
 
 #[cfg(test)]

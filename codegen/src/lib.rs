@@ -244,14 +244,35 @@ fn function_from(
         Some(form) => {
             let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
             doc.push(String::new());
-            doc.push(format!(
-                "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \
-                 products, {} sums and differences, {} sign flips, by `xorps` or by a product by ±1): \
-                 the same products summed in the same order as the scalar form used elsewhere, \
-                 so the same results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the store \
-                 to `[f32; 4]` that SSE2 intrinsics take.",
-                lops.shuffles, lops.products, lops.sums, lops.sign_flips
-            ));
+            doc.push(if form.is_guarded() {
+                let n = |k: usize, one: &str, many: &str| {
+                    format!("{k} {}", if k == 1 { one } else { many })
+                };
+                format!(
+                    "On x86-64 the likely arm computes the four components at once with SSE2 ({}, \
+                     {}, {}, {}, {}, {}), the sum of four terms in every lane (one shuffle to add each \
+                     lane's partner, one to add the other pair), which the condition reads from \
+                     the first lane; the `unlikely` arm is the scalar code, out of line: the same \
+                     operations in the same order as the scalar form used elsewhere, so the same \
+                     results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the \
+                     loads from and the store to `[f32; 4]` that SSE2 intrinsics take.",
+                    n(lops.shuffles, "shuffle", "shuffles"),
+                    n(lops.products, "product", "products"),
+                    n(lops.sums, "sum or difference", "sums and differences"),
+                    n(lops.square_roots, "square root", "square roots"),
+                    n(lops.divisions, "division", "divisions"),
+                    n(lops.sign_flips, "sign flip", "sign flips"),
+                )
+            } else {
+                format!(
+                    "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \
+                     products, {} sums and differences, {} sign flips, by `xorps` or by a product by ±1): \
+                     the same products summed in the same order as the scalar form used elsewhere, \
+                     so the same results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the store \
+                     to `[f32; 4]` that SSE2 intrinsics take.",
+                    lops.shuffles, lops.products, lops.sums, lops.sign_flips
+                )
+            });
             // Only the SSE2 form is parsed from tokens; the scalar form is syn's tree already.
             let sse2 = quote! {
                 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]

@@ -283,6 +283,7 @@ fn main() {
         let (ua, ub, ut) = (unit(a), unit(b), (t / 4.0).fract());
         let results = [
             ("mul", lanes::mul(a, b), scalar::mul(a, b)),
+            ("normalize", lanes::normalize(a), scalar::normalize(a)),
             ("step", lanes::step(a, w, t), scalar::step(a, w, t)),
             ("integrate", lanes::integrate(a, w, t), scalar::integrate(a, w, t)),
             ("slerp", lanes::slerp(a, b, t), scalar::slerp(a, b, t)),
@@ -314,7 +315,7 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
     }
     for layout in ["sv", "vs"] {
         let dir = scratch(&format!("lanes_{layout}"));
-        let functions = "mul,step,integrate,slerp,slerp_shortest";
+        let functions = "mul,normalize,step,integrate,slerp,slerp_shortest";
         let args = [
             "--layout",
             layout,
@@ -325,13 +326,86 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
         ];
         let lanes = emit(&dir, "lanes.rs", &args);
         let scalar = emit(&dir, "scalar.rs", &[&args[..], &["--scalar-only"]].concat());
-        assert_eq!(lanes.matches("_mm_storeu_ps").count(), 5, "{lanes}");
+        assert_eq!(lanes.matches("_mm_storeu_ps").count(), 6, "{lanes}");
         assert!(!scalar.contains("_mm_"), "{scalar}");
         assert!(
             scalar.contains("--scalar-only"),
             "the command line in the header"
         );
         assert_eq!(build_and_run(&dir, SAME_MAIN, layout).trim(), "ok");
+    }
+}
+
+/// A guarded lane form: the likely arm of an `unlikely` branch in lanes, with the sum of four
+/// lanes the condition reads formed by two shuffles (normalize, and the examples of
+/// `examples/run/lanes.qspec`, which `cargo test --test examples` checks bit for bit); a sum
+/// of three terms and one is not one.
+#[test]
+fn an_unlikely_branch_takes_a_lane_form_for_its_likely_arm() {
+    let dir = scratch("guarded");
+    let spec = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/examples/run/lanes.qspec"
+    );
+    for layout in ["sv", "vs"] {
+        let src = emit(
+            &dir,
+            &format!("guarded_{layout}.rs"),
+            &[
+                "--layout",
+                layout,
+                "--scalar",
+                "f32",
+                "--spec",
+                spec,
+                "--functions",
+                "guarded_unit,guarded_scaled,guarded_uneven",
+            ],
+        );
+        for f in ["guarded_unit", "guarded_scaled"] {
+            let body = function_body(&src, f);
+            assert_eq!(body.matches("_mm_shuffle_ps").count(), 2, "{body}");
+            assert_eq!(body.matches("_mm_sqrt_ps").count(), 1, "{body}");
+            assert_eq!(body.matches("_mm_div_ps").count(), 1, "{body}");
+            assert!(body.contains("= cold_arm("), "{body}");
+        }
+        let uneven = function_body(&src, "guarded_uneven");
+        assert!(!uneven.contains("_mm_"), "{uneven}");
+        let project = emit(
+            &dir,
+            &format!("normalize_{layout}.rs"),
+            &[
+                "--layout",
+                layout,
+                "--scalar",
+                "f32",
+                "--functions",
+                "normalize",
+            ],
+        );
+        let body = function_body(&project, "normalize");
+        let vector = &body[body.find("unsafe {").unwrap_or(0)..];
+        let ops: Vec<&str> = vector
+            .split("_mm_")
+            .skip(1)
+            .map(|w| w.split(['(', ':']).next().unwrap_or(""))
+            .collect();
+        assert_eq!(
+            ops,
+            [
+                "loadu_ps",
+                "mul_ps",
+                "shuffle_ps",
+                "add_ps",
+                "shuffle_ps",
+                "add_ps",
+                "cvtss_f32",
+                "sqrt_ps",
+                "div_ps",
+                "storeu_ps"
+            ],
+            "{body}"
+        );
     }
 }
 

@@ -72,12 +72,29 @@ fn main() {
     let (i, j) = (quat(0.0, 1.0, 0.0, 0.0), quat(0.0, 0.0, 1.0, 0.0));
     assert!(same(mul(j, i), quat(0.0, 0.0, 0.0, -1.0)), "j i ({LAYOUT}): {:?}", mul(j, i));
 
+    // Guarded forms: the likely arm in lanes, the other out of line. 0.75 / 1.25 and 1 / 1.25
+    // round to the nearest values of 0.6 and 0.8, as the literals do.
+    let u = quat(0.75, 0.0, 0.0, 1.0);
+    assert_eq!(guarded_unit(u), quat(0.6, 0.0, 0.0, 0.8), "unit ({LAYOUT})");
+    assert_eq!(guarded_unit(a), quat(0.5, 1.0, 1.5, 2.0), "unit, out of range ({LAYOUT})");
+    assert_eq!(guarded_uneven(u), quat(0.6, 0.0, 0.0, 0.8), "uneven ({LAYOUT})");
+    let d4 = quat(4.0, 0.0, 0.0, 0.0);
+    assert_eq!(guarded_scaled(a, d4), quat(0.5, 1.0, 1.5, 2.0), "scaled ({LAYOUT})");
+    let neg = quat(-1.0, 0.0, 0.0, 0.0);
+    assert_eq!(guarded_scaled(a, neg), neg, "scaled, d < 0 ({LAYOUT})");
+    // d = a·b in the pairs (s, x), (y, z): (5 + 12) + (21 + 32) = 70.
+    let want = a.map(|x| x * (1.0 / (70.0 as T).sqrt()));
+    assert!(same(guarded_scaled(a, b), want), "scaled a b ({LAYOUT})");
+
     // Bit for bit the scalar form's results, signed zeros, infinities and overflow included.
     let mut r = Rng(0x5EED);
     for n in 0..100_000 {
         let (a, b) = (r.quat(), r.quat());
         let k = r.component();
-        let pairs: [(&str, [T; 4], [T; 4]); 8] = [
+        let pairs: [(&str, [T; 4], [T; 4]); 11] = [
+            ("guarded_unit", guarded_unit(a), scalar_only::guarded_unit(a)),
+            ("guarded_scaled", guarded_scaled(a, b), scalar_only::guarded_scaled(a, b)),
+            ("guarded_uneven", guarded_uneven(a), scalar_only::guarded_uneven(a)),
             ("clamped", clamped(a, b), scalar_only::clamped(a, b)),
             ("affine", affine(a, b, k), scalar_only::affine(a, b, k)),
             ("twist", twist(a), scalar_only::twist(a)),
