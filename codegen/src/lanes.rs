@@ -524,7 +524,8 @@ fn clashes(params: &[Param]) -> bool {
 /// The lane form of `outputs`, if the four are one tree of sums, differences and negations
 /// whose leaves at each place are, in every lane, products of two factor vectors (or one
 /// factor vector) from one source each: a quaternion parameter, or at most four other values,
-/// computed first by the scalar code.
+/// computed first by the scalar code; or, if they are the values of an `unlikely` branch, its
+/// guarded form ([`guarded`]).
 pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm> {
     if outputs.len() != 4 || clashes(params) {
         return None;
