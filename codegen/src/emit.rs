@@ -358,11 +358,22 @@ pub fn emit_bound(
     }
 }
 
-/// The node that `id` stands for in the code of `scalar`: through the outputs of branches
-/// whose conditions the type decides (a formula chosen by type, `single_precision()`) and
-/// `&` and `|` with an operand the type decides.
-pub fn resolve_for(g: &Graph, id: Id, scalar: Scalar) -> Id {
-    Emitter::new(g, scalar).resolve(id)
+/// The nodes that ids stand for in the code of a scalar type: through the outputs of branches
+/// whose conditions the type decides (a formula chosen by type, `single_precision()`) and `&`
+/// and `|` with an operand the type decides.
+pub struct Resolver<'g>(Emitter<'g>);
+
+impl<'g> Resolver<'g> {
+    /// The resolver of `g`'s nodes in the code of `scalar`: the constants that decide its
+    /// branches are found once, here.
+    pub fn new(g: &'g Graph, scalar: Scalar) -> Resolver<'g> {
+        Resolver(Emitter::new(g, scalar))
+    }
+
+    /// The node that `id` stands for.
+    pub fn resolve(&self, id: Id) -> Id {
+        self.0.resolve(id)
+    }
 }
 
 struct Emitter<'g> {

@@ -23,11 +23,12 @@
 //! A *guarded* form is the likely arm of an `unlikely` branch (normalize's in-range arm): its
 //! leaves may also be quotients, and its factors *splats*, values that every lane computes
 //! alike from sums of four lanes in two pairs, constants, square roots and arithmetic
-//! ([`is_splat`]). A sum of four lanes takes two shuffles: each lane adds its pair partner's
+//! ([`Splat`]). A sum of four lanes takes two shuffles: each lane adds its pair partner's
 //! term, then the other pair's sum, so that every lane holds (a + b) + (c + d), the scalar
 //! code's sum with the operands of each sum perhaps swapped. The condition is scalar code that
 //! reads such sums from lane 0; the rare arm is the scalar code, in a function out of line.
 
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 use proc_macro2::{Ident, TokenStream};
@@ -47,7 +48,7 @@ use crate::{ast, emit, Scalar};
 enum Source {
     Param(u16),
     Computed,
-    /// A value the vector code computes in all four lanes ([`is_splat`]).
+    /// A value the vector code computes in all four lanes ([`Splat`]).
     Splat(Id),
 }
 
@@ -110,6 +111,10 @@ pub struct LaneOps {
     pub sign_flips: usize,
     pub divisions: usize,
     pub square_roots: usize,
+    /// The sums of four lanes ([`HSum`]), two of `sums` each.
+    pub lane_sums: usize,
+    /// Of those, the ones the condition of a guarded form reads.
+    pub lane_sums_read: usize,
 }
 
 /// A function's results as one tree over four lanes.
@@ -117,6 +122,8 @@ pub struct LaneForm {
     tree: Tree,
     /// The computed values, by lane of their vector.
     computed: Vec<(Id, u16)>,
+    /// The splats the tree reads, by node, with their computations.
+    splats: BTreeMap<Id, Splat>,
     /// For a guarded form, the branch whose likely arm the tree is.
     guard: Option<Guard>,
 }
@@ -142,19 +149,35 @@ impl LaneForm {
 struct Reading<'a> {
     g: &'a Graph,
     params: &'a [Param],
-    splats: bool,
+    res: &'a emit::Resolver<'a>,
+    /// In a guarded form, the splats read so far, by node: a factor is a splat only where its
+    /// computation is entered here, which the vector code then follows.
+    splats: Option<&'a RefCell<BTreeMap<Id, Splat>>>,
+}
+
+impl Reading<'_> {
+    /// The node `id` stands for in the f32 code (the only type with lane forms), through the
+    /// branches a formula takes by type: in a guarded form (elsewhere the node itself, which
+    /// keeps the code of the forms without splats as it was).
+    fn resolve(self, id: Id) -> Id {
+        if self.splats.is_some() {
+            self.res.resolve(id)
+        } else {
+            id
+        }
+    }
 }
 
 /// A factor: a quaternion parameter's component, possibly negated ((-x) y = -(x y), bit for
 /// bit), or any other value, computed by the scalar code.
 fn factor(r: Reading, id: Id) -> (Factor, bool) {
     let (g, params) = (r.g, r.params);
-    let id = if r.splats { resolve(g, id) } else { id };
+    let id = r.resolve(id);
     let mut inner = id;
     let mut neg = false;
     while let Node::Neg(a) = g.node(inner) {
         neg = !neg;
-        inner = if r.splats { resolve(g, *a) } else { *a };
+        inner = r.resolve(*a);
     }
     match g.node(inner) {
         Node::Input { param, index }
@@ -164,15 +187,18 @@ fn factor(r: Reading, id: Id) -> (Factor, bool) {
         {
             (Factor::Param(*param, *index), neg)
         }
-        _ if r.splats && is_splat(g, id, params, 0) => (Factor::Splat(id), false),
-        _ => (Factor::Computed(id), false),
+        _ => match r.splats {
+            Some(found) if found.borrow().contains_key(&id) => (Factor::Splat(id), false),
+            Some(found) => match splat_of(r, id, 0) {
+                Some(s) => {
+                    found.borrow_mut().insert(id, s);
+                    (Factor::Splat(id), false)
+                }
+                None => (Factor::Computed(id), false),
+            },
+            None => (Factor::Computed(id), false),
+        },
     }
-}
-
-/// The node `id` stands for in the f32 code (the only type with lane forms): through the
-/// branches a formula takes by type.
-fn resolve(g: &Graph, id: Id) -> Id {
-    emit::resolve_for(g, id, Scalar::F32)
 }
 
 fn lane(r: Reading, id: Id, depth: usize) -> Option<Lane> {
@@ -181,7 +207,7 @@ fn lane(r: Reading, id: Id, depth: usize) -> Option<Lane> {
         return None;
     }
     let g = r.g;
-    let id = if r.splats { resolve(g, id) } else { id };
+    let id = r.resolve(id);
     let sub = |a: Id| lane(r, a, depth + 1).map(Box::new);
     let signed = |l: Lane, neg: bool| if neg { Lane::Neg(Box::new(l)) } else { l };
     Some(match g.node(id) {
@@ -190,7 +216,7 @@ fn lane(r: Reading, id: Id, depth: usize) -> Option<Lane> {
             signed(Lane::Mul(x, y), nx != ny)
         }
         // (-x) / y = x / (-y) = -(x / y), bit for bit.
-        Node::Div(a, b) if r.splats => {
+        Node::Div(a, b) if r.splats.is_some() => {
             let ((x, nx), (y, ny)) = (factor(r, *a), factor(r, *b));
             signed(Lane::Div(x, y), nx != ny)
         }
@@ -365,29 +391,25 @@ struct HSum {
     partner: [u16; 4],
 }
 
-fn hsum(g: &Graph, id: Id, params: &[Param]) -> Option<HSum> {
-    let id = resolve(g, id);
-    let Node::Add(l, r) = g.node(id) else {
+fn hsum(r: Reading, id: Id) -> Option<HSum> {
+    let g = r.g;
+    let Node::Add(left, right) = g.node(r.resolve(id)) else {
         return None;
     };
-    let halves = [resolve(g, *l), resolve(g, *r)].map(|h| match g.node(h) {
+    let halves = [r.resolve(*left), r.resolve(*right)].map(|h| match g.node(h) {
         Node::Add(a, b) => Some([*a, *b]),
         _ => None,
     });
     let [Some([a, b]), Some([c, d])] = halves else {
         return None;
     };
-    let plain = Reading {
-        g,
-        params,
-        splats: false,
-    };
+    let plain = Reading { splats: None, ..r };
     // Each term in the lane of its factor from the first parameter it reads (the lowest
     // storage index where both are from one parameter): a dot product's terms need no shuffle.
     let mut at: [Option<Lane>; 4] = [None, None, None, None];
     let mut lane_of = [0u16; 4];
     for (t, &term) in [a, b, c, d].iter().enumerate() {
-        let l = lane(plain, resolve(g, term), 7)?;
+        let l = lane(plain, r.resolve(term), 7)?;
         let (inner, _) = strip(&l);
         let k = match inner {
             Lane::Mul(Factor::Param(p, i), Factor::Param(q, j)) => match p.cmp(q) {
@@ -417,39 +439,93 @@ fn hsum(g: &Graph, id: Id, params: &[Param]) -> Option<HSum> {
 }
 
 /// A splat: a value the vector code computes in all four lanes, from a sum of four lanes
-/// ([`HSum`]), integer constants (exact in f32), and the square roots, sums, differences,
-/// products, quotients and negations of splats: the same IEEE 754 operations in every lane as
-/// the scalar code's, so the same bits.
-fn is_splat(g: &Graph, id: Id, params: &[Param], depth: usize) -> bool {
-    if depth > 8 {
-        return false;
+/// ([`HSum`]), constants (exact in f32), and the square roots, sums, differences, products,
+/// quotients and negations of splats: the same IEEE 754 operations in every lane as the scalar
+/// code's, so the same bits. Each node of its computation with the node of the graph it is.
+enum Splat {
+    Sum(Id, HSum),
+    Const(Id, f32),
+    Sqrt(Id, Box<Splat>),
+    Neg(Id, Box<Splat>),
+    Bin(Id, Op, Box<Splat>, Box<Splat>),
+}
+
+/// An operation of two splats.
+#[derive(Clone, Copy)]
+enum Op {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+impl Splat {
+    fn id(&self) -> Id {
+        match self {
+            Splat::Sum(id, _)
+            | Splat::Const(id, _)
+            | Splat::Sqrt(id, _)
+            | Splat::Neg(id, _)
+            | Splat::Bin(id, ..) => *id,
+        }
     }
-    let id = resolve(g, id);
-    if hsum(g, id, params).is_some() {
-        return true;
-    }
-    let sub = |a: &Id| is_splat(g, *a, params, depth + 1);
-    match g.node(id) {
-        Node::Const(r) => splat_constant(*r).is_some(),
-        Node::Call(Func::Sqrt, args) => args.len() == 1 && sub(&args[0]),
-        Node::Neg(a) => sub(a),
-        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => sub(a) && sub(b),
-        _ => false,
+
+    /// The sums of four lanes in the splat, in the order first met, each once.
+    fn sums<'s>(&'s self, out: &mut Vec<&'s Splat>) {
+        match self {
+            Splat::Sum(id, _) => {
+                if !out.iter().any(|s| s.id() == *id) {
+                    out.push(self);
+                }
+            }
+            Splat::Const(..) => {}
+            Splat::Sqrt(_, a) | Splat::Neg(_, a) => a.sums(out),
+            Splat::Bin(_, _, a, b) => {
+                a.sums(out);
+                b.sums(out);
+            }
+        }
     }
 }
 
-/// An integer constant that f32 holds exactly, as its value.
+/// The splat computation of `id`, if it is one ([`Splat`]).
+fn splat_of(r: Reading, id: Id, depth: usize) -> Option<Splat> {
+    if depth > 8 {
+        return None;
+    }
+    let id = r.resolve(id);
+    if let Some(h) = hsum(r, id) {
+        return Some(Splat::Sum(id, h));
+    }
+    let sub = |a: Id| splat_of(r, a, depth + 1).map(Box::new);
+    Some(match r.g.node(id) {
+        Node::Const(c) => Splat::Const(id, splat_constant(*c)?),
+        Node::Call(Func::Sqrt, args) if args.len() == 1 => Splat::Sqrt(id, sub(args[0])?),
+        Node::Neg(a) => Splat::Neg(id, sub(*a)?),
+        Node::Add(a, b) => Splat::Bin(id, Op::Add, sub(*a)?, sub(*b)?),
+        Node::Sub(a, b) => Splat::Bin(id, Op::Sub, sub(*a)?, sub(*b)?),
+        Node::Mul(a, b) => Splat::Bin(id, Op::Mul, sub(*a)?, sub(*b)?),
+        Node::Div(a, b) => Splat::Bin(id, Op::Div, sub(*a)?, sub(*b)?),
+        _ => return None,
+    })
+}
+
+/// A constant that f32 holds exactly (n / 2^k with |n| ≤ 2^24, k ≤ 100, well inside f32's
+/// normal range), as its value.
 fn splat_constant(r: Rational) -> Option<f32> {
-    (r.den() == 1 && r.num().abs() <= 1 << 24).then(|| r.num() as f32)
+    let (n, d) = (r.num(), r.den());
+    let exact =
+        n.unsigned_abs() <= 1 << 24 && d > 0 && d.count_ones() == 1 && d.trailing_zeros() <= 100;
+    exact.then(|| n as f32 / d as f32)
 }
 
 /// The guarded lane form of `outputs`: the values of one `unlikely` branch, whose likely arm
-/// is a lane form of parameters and splats ([`is_splat`]), with quotients among its leaves
+/// is a lane form of parameters and splats ([`Splat`]), with quotients among its leaves
 /// (normalize's in-range arm, q / ‖q‖). The condition and the rare arm are scalar code; the
 /// sums of four lanes that the condition reads are computed as splats before it, and read
 /// from lane 0.
-fn guarded(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm> {
-    let outs: Vec<Id> = outputs.iter().map(|&o| resolve(g, o)).collect();
+fn guarded(g: &Graph, outputs: &[Id], params: &[Param], res: &emit::Resolver) -> Option<LaneForm> {
+    let outs: Vec<Id> = outputs.iter().map(|&o| res.resolve(o)).collect();
     let Node::Proj(b, _) = g.node(outs[0]) else {
         return None;
     };
@@ -472,10 +548,12 @@ fn guarded(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm> {
             _ => return None,
         }
     }
+    let found = RefCell::new(BTreeMap::new());
     let reading = Reading {
         g,
         params,
-        splats: true,
+        res,
+        splats: Some(&found),
     };
     let lanes: Vec<Lane> = arms
         .1
@@ -491,6 +569,7 @@ fn guarded(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm> {
     Some(LaneForm {
         tree,
         computed: Vec::new(),
+        splats: found.into_inner(),
         guard: Some(Guard {
             cond: *cond,
             then: arms.0,
@@ -517,6 +596,8 @@ fn clashes(params: &[Param]) -> bool {
             || p.name == "out"
             || p.name.starts_with("simd")
             || p.name.starts_with('_')
+            || p.name == "cold_arm"
+            || p.name == "values"
             || params.iter().any(|q| p.name == format!("{}_v", q.name))
     })
 }
@@ -530,13 +611,15 @@ pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm
     if outputs.len() != 4 || clashes(params) {
         return None;
     }
-    if let Some(form) = guarded(g, outputs, params) {
+    let res = emit::Resolver::new(g, Scalar::F32);
+    if let Some(form) = guarded(g, outputs, params, &res) {
         return Some(form);
     }
     let reading = Reading {
         g,
         params,
-        splats: false,
+        res: &res,
+        splats: None,
     };
     let lanes: Vec<Lane> = outputs
         .iter()
@@ -573,6 +656,7 @@ pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm
     Some(LaneForm {
         tree,
         computed,
+        splats: BTreeMap::new(),
         guard: None,
     })
 }
@@ -607,8 +691,12 @@ struct Writer<'a> {
     loaded: BTreeMap<Source, Ident>,
     /// The sign flips made, by vector and mask.
     flipped: BTreeMap<(String, [bool; 4]), Ident>,
+    /// The computations of the splats the form reads, by node.
+    splat_trees: &'a BTreeMap<Id, Splat>,
     /// The splats computed, by node.
     splats: BTreeMap<Id, Ident>,
+    /// Whether a splat was asked for that the form does not hold: the body is then not used.
+    missing: bool,
     counter: usize,
     ops: LaneOps,
 }
@@ -642,7 +730,14 @@ impl Writer<'_> {
     /// The vector whose lane k is factor k of `v`.
     fn vector(&mut self, v: &Vector) -> Ident {
         if let Source::Splat(id) = v.0 {
-            return self.splat(id);
+            let trees = self.splat_trees;
+            return match trees.get(&id) {
+                Some(s) => self.splat(s),
+                None => {
+                    self.missing = true;
+                    self.fresh()
+                }
+            };
         }
         let idx = indices(v, self.computed);
         let base = self.load(v.0);
@@ -672,78 +767,72 @@ impl Writer<'_> {
         out
     }
 
-    /// The vector of splat `id` ([`is_splat`]) in all four lanes, computed once.
-    fn splat(&mut self, id: Id) -> Ident {
-        let id = resolve(self.g, id);
-        if let Some(v) = self.splats.get(&id) {
+    /// The vector of splat `s` in all four lanes, computed once.
+    fn splat(&mut self, s: &Splat) -> Ident {
+        if let Some(v) = self.splats.get(&s.id()) {
             return v.clone();
         }
-        let v = if let Some(h) = hsum(self.g, id, self.params) {
-            let terms = self.tree(&h.terms, [false; 4]);
-            let swapped = self.shuffle(&terms, h.partner);
-            let pairs = self.fresh();
-            self.stmts
-                .push(quote! { let #pairs = _mm_add_ps(#terms, #swapped); });
-            // Each lane takes the other pair's sum (from its lowest lane).
-            let other = [0u16, 1, 2, 3].map(|k| {
-                (0..4u16)
-                    .find(|&m| m != k && m != h.partner[k as usize])
-                    .unwrap_or(0)
-            });
-            let crossed = self.shuffle(&pairs, other);
-            let out = self.fresh();
-            self.stmts
-                .push(quote! { let #out = _mm_add_ps(#pairs, #crossed); });
-            self.ops.sums += 2;
-            out
-        } else {
-            let node = self.g.node(id).clone();
-            let out = self.fresh();
-            let stmt = match node {
-                Node::Const(r) => {
-                    let c = splat_constant(r).unwrap_or(f32::NAN);
-                    let lit = syn::LitFloat::new(&format!("{c:?}"), proc_macro2::Span::call_site());
-                    quote! { let #out = _mm_set1_ps(#lit); }
+        let out = match s {
+            Splat::Sum(_, h) => {
+                let terms = self.tree(&h.terms, [false; 4]);
+                let swapped = self.shuffle(&terms, h.partner);
+                let pairs = self.fresh();
+                self.stmts
+                    .push(quote! { let #pairs = _mm_add_ps(#terms, #swapped); });
+                // Each lane takes the other pair's sum (from its lowest lane).
+                let other = [0u16, 1, 2, 3].map(|k| {
+                    (0..4u16)
+                        .find(|&m| m != k && m != h.partner[k as usize])
+                        .unwrap_or(0)
+                });
+                let crossed = self.shuffle(&pairs, other);
+                let out = self.fresh();
+                self.stmts
+                    .push(quote! { let #out = _mm_add_ps(#pairs, #crossed); });
+                self.ops.sums += 2;
+                self.ops.lane_sums += 1;
+                out
+            }
+            Splat::Const(_, c) => {
+                let lit = syn::LitFloat::new(&format!("{c:?}"), proc_macro2::Span::call_site());
+                let out = self.fresh();
+                self.stmts.push(quote! { let #out = _mm_set1_ps(#lit); });
+                out
+            }
+            Splat::Sqrt(_, a) => {
+                let a = self.splat(a);
+                let out = self.fresh();
+                self.stmts.push(quote! { let #out = _mm_sqrt_ps(#a); });
+                self.ops.square_roots += 1;
+                out
+            }
+            Splat::Neg(_, a) => {
+                let a = self.splat(a);
+                let out = self.fresh();
+                self.stmts
+                    .push(quote! { let #out = _mm_xor_ps(#a, _mm_set1_ps(-0.0)); });
+                self.ops.sign_flips += 1;
+                out
+            }
+            Splat::Bin(_, op, a, b) => {
+                let (x, y) = (self.splat(a), self.splat(b));
+                let out = self.fresh();
+                self.stmts.push(match op {
+                    Op::Add => quote! { let #out = _mm_add_ps(#x, #y); },
+                    Op::Sub => quote! { let #out = _mm_sub_ps(#x, #y); },
+                    Op::Mul => quote! { let #out = _mm_mul_ps(#x, #y); },
+                    Op::Div => quote! { let #out = _mm_div_ps(#x, #y); },
+                });
+                match op {
+                    Op::Add | Op::Sub => self.ops.sums += 1,
+                    Op::Mul => self.ops.products += 1,
+                    Op::Div => self.ops.divisions += 1,
                 }
-                Node::Call(_, args) => {
-                    let a = self.splat(args[0]);
-                    self.ops.square_roots += 1;
-                    quote! { let #out = _mm_sqrt_ps(#a); }
-                }
-                Node::Neg(a) => {
-                    let a = self.splat(a);
-                    self.ops.sign_flips += 1;
-                    quote! { let #out = _mm_xor_ps(#a, _mm_set1_ps(-0.0)); }
-                }
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                    let (x, y) = (self.splat(a), self.splat(b));
-                    match node {
-                        Node::Add(..) => {
-                            self.ops.sums += 1;
-                            quote! { let #out = _mm_add_ps(#x, #y); }
-                        }
-                        Node::Sub(..) => {
-                            self.ops.sums += 1;
-                            quote! { let #out = _mm_sub_ps(#x, #y); }
-                        }
-                        Node::Mul(..) => {
-                            self.ops.products += 1;
-                            quote! { let #out = _mm_mul_ps(#x, #y); }
-                        }
-                        _ => {
-                            self.ops.divisions += 1;
-                            quote! { let #out = _mm_div_ps(#x, #y); }
-                        }
-                    }
-                }
-                // `is_splat` admits no other node.
-                _ => quote! { let #out = _mm_set1_ps(f32::NAN); },
-            };
-            self.stmts.push(stmt);
-            out
+                out
+            }
         };
-        self.splats.insert(id, v.clone());
-        v
+        self.splats.insert(s.id(), out.clone());
+        out
     }
 
     /// `v` with the sign bit of the lanes in `mask` flipped (itself if none), once per vector
@@ -855,9 +944,15 @@ fn xor(a: [bool; 4], b: [bool; 4]) -> [bool; 4] {
 
 impl LaneForm {
     /// The body of an `f32` function computing the form with SSE2, and what it costs: the
-    /// scalar code of the computed values (if any), then the vector code.
-    pub fn sse2_body(&self, g: &Graph, params: &[Param], layout: Layout) -> (TokenStream, LaneOps) {
-        let mut w = Writer {
+    /// scalar code of the computed values (if any), then the vector code. None where the form
+    /// reads a splat it does not hold (which `guarded` rules out): the scalar code is used.
+    pub fn sse2_body(
+        &self,
+        g: &Graph,
+        params: &[Param],
+        layout: Layout,
+    ) -> Option<(TokenStream, LaneOps)> {
+        let w = Writer {
             g,
             params,
             computed: &self.computed,
@@ -865,13 +960,22 @@ impl LaneForm {
             shuffles: BTreeMap::new(),
             loaded: BTreeMap::new(),
             flipped: BTreeMap::new(),
+            splat_trees: &self.splats,
             splats: BTreeMap::new(),
+            missing: false,
             counter: 0,
             ops: LaneOps::default(),
         };
-        if let Some(guard) = &self.guard {
-            return self.guarded_body(guard, w, layout);
-        }
+        let (body, ops, missing) = match &self.guard {
+            Some(guard) => self.guarded_body(guard, w, layout),
+            None => self.plain_body(w, layout),
+        };
+        (!missing).then_some((body, ops))
+    }
+
+    /// The body of a form that is not guarded, and what it costs.
+    fn plain_body(&self, mut w: Writer, layout: Layout) -> (TokenStream, LaneOps, bool) {
+        let (g, params) = (w.g, w.params);
         let v = w.tree(&self.tree, [false; 4]);
         let stmts = w.stmts;
         let prelude = if self.computed.is_empty() {
@@ -912,7 +1016,7 @@ impl LaneForm {
             }
             out
         };
-        (body, w.ops)
+        (body, w.ops, w.missing)
     }
 
     /// The SSE2 body of a guarded form: the sums of four lanes that its splats need, the
@@ -922,20 +1026,28 @@ impl LaneForm {
     /// had it write into the result's place, and the likely arm then stored its vector there
     /// and loaded it back before storing it where the caller wanted it (normalize f32 in the
     /// benchmark's loop: 1.06-1.07 of glam).
-    fn guarded_body(&self, guard: &Guard, mut w: Writer, layout: Layout) -> (TokenStream, LaneOps) {
+    fn guarded_body(
+        &self,
+        guard: &Guard,
+        mut w: Writer,
+        layout: Layout,
+    ) -> (TokenStream, LaneOps, bool) {
         let (g, params) = (w.g, w.params);
         let mut sums = Vec::new();
         self.tree.vectors(&mut |v| {
-            if let Source::Splat(id) = v.0 {
-                sums_in(g, id, params, &mut sums, 0);
+            if let Some(s) = match v.0 {
+                Source::Splat(id) => self.splats.get(&id),
+                _ => None,
+            } {
+                s.sums(&mut sums);
             }
         });
         let bound: Vec<(Id, Ident)> = sums
             .iter()
             .enumerate()
-            .map(|(k, &id)| (id, format_ident!("simd_sum{k}")))
+            .map(|(k, s)| (s.id(), format_ident!("simd_sum{k}")))
             .collect();
-        let vectors: Vec<Ident> = sums.iter().map(|&id| w.splat(id)).collect();
+        let vectors: Vec<Ident> = sums.iter().map(|s| w.splat(s)).collect();
         let cond = emit::emit_bound(g, &[guard.cond], params, layout, Scalar::F32, &bound);
         let (cstmts, cexpr) = cond.into_single();
         // The rare arm reads the parameters; the condition's discards of them go.
@@ -948,6 +1060,7 @@ impl LaneForm {
             .filter(|((_, name), _)| reads(&cond_code, &name.to_string()))
             .map(|((_, name), v)| quote! { let #name = _mm_cvtss_f32(#v); })
             .collect();
+        w.ops.lane_sums_read = extract.len();
         let pre = std::mem::take(&mut w.stmts);
         let v = w.tree(&self.tree, [false; 4]);
         let rest = std::mem::take(&mut w.stmts);
@@ -990,30 +1103,7 @@ impl LaneForm {
             }
             out
         };
-        (body, w.ops)
-    }
-}
-
-/// The sums of four lanes ([`HSum`]) in splat `id`, in the order first met, each once.
-fn sums_in(g: &Graph, id: Id, params: &[Param], out: &mut Vec<Id>, depth: usize) {
-    let id = resolve(g, id);
-    if depth > 8 || out.contains(&id) {
-        return;
-    }
-    if hsum(g, id, params).is_some() {
-        out.push(id);
-        return;
-    }
-    match g.node(id) {
-        Node::Call(_, args) => args
-            .iter()
-            .for_each(|&a| sums_in(g, a, params, out, depth + 1)),
-        Node::Neg(a) => sums_in(g, *a, params, out, depth + 1),
-        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-            sums_in(g, *a, params, out, depth + 1);
-            sums_in(g, *b, params, out, depth + 1);
-        }
-        _ => {}
+        (body, w.ops, w.missing)
     }
 }
 

@@ -223,7 +223,11 @@ fn function_from(
     let body = emit::emit(&x.graph, &x.outputs, &e.params, layout, scalar);
     let lane_form = (lanes && scalar == Scalar::F32 && e.ret == Type::Quat)
         .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
-        .flatten();
+        .flatten()
+        .and_then(|form| {
+            let body = form.sse2_body(&x.graph, &e.params, layout)?;
+            Some((form.is_guarded(), body))
+        });
     let name = format_ident!("{}", e.name);
     let params: Vec<TokenStream> = e
         .params
@@ -241,21 +245,35 @@ fn function_from(
     let scalar_body = ast::block(stmts, result);
     let fn_body = match lane_form {
         None => scalar_body.stmts,
-        Some(form) => {
-            let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
+        Some((guarded, (sse2, lops))) => {
             doc.push(String::new());
-            doc.push(if form.is_guarded() {
+            doc.push(if guarded {
                 let n = |k: usize, one: &str, many: &str| {
                     format!("{k} {}", if k == 1 { one } else { many })
                 };
+                let sums = match (lops.lane_sums, lops.lane_sums_read) {
+                    (0, _) => String::new(),
+                    (k, read) => format!(
+                        ", {} in every lane (one shuffle to add each lane's partner, one to add \
+                         the other pair){}",
+                        if k == 1 {
+                            "the sum of four terms".to_string()
+                        } else {
+                            format!("{k} sums of four terms")
+                        },
+                        match read {
+                            0 => "",
+                            1 if k == 1 => ", which the condition reads from the first lane",
+                            _ => ", which the condition reads from the first lanes",
+                        }
+                    ),
+                };
                 format!(
                     "On x86-64 the likely arm computes the four components at once with SSE2 ({}, \
-                     {}, {}, {}, {}, {}), the sum of four terms in every lane (one shuffle to add each \
-                     lane's partner, one to add the other pair), which the condition reads from \
-                     the first lane; the `unlikely` arm is the scalar code, out of line: the same \
-                     operations in the same order as the scalar form used elsewhere, so the same \
-                     results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the \
-                     loads from and the store to `[f32; 4]` that SSE2 intrinsics take.",
+                     {}, {}, {}, {}, {}){sums}; the `unlikely` arm is the scalar code, out of line: \
+                     the same operations in the same order as the scalar form used elsewhere, so \
+                     the same results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is \
+                     the loads from and the store to `[f32; 4]` that SSE2 intrinsics take.",
                     n(lops.shuffles, "shuffle", "shuffles"),
                     n(lops.products, "product", "products"),
                     n(lops.sums, "sum or difference", "sums and differences"),

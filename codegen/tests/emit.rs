@@ -359,18 +359,43 @@ fn an_unlikely_branch_takes_a_lane_form_for_its_likely_arm() {
                 "--spec",
                 spec,
                 "--functions",
-                "guarded_unit,guarded_scaled,guarded_uneven",
+                "guarded_unit,guarded_scaled,guarded_uneven,guarded_conj,guarded_cross,\
+                 guarded_double,guarded_tenth,guarded_large,guarded_named",
             ],
         );
-        for f in ["guarded_unit", "guarded_scaled"] {
+        for f in ["guarded_unit", "guarded_scaled", "guarded_conj"] {
             let body = function_body(&src, f);
             assert_eq!(body.matches("_mm_shuffle_ps").count(), 2, "{body}");
             assert_eq!(body.matches("_mm_sqrt_ps").count(), 1, "{body}");
             assert_eq!(body.matches("_mm_div_ps").count(), 1, "{body}");
             assert!(body.contains("= cold_arm("), "{body}");
         }
-        let uneven = function_body(&src, "guarded_uneven");
-        assert!(!uneven.contains("_mm_"), "{uneven}");
+        // The sum's terms take b shuffled (one more shuffle); the constant ½ is a splat.
+        let cross = function_body(&src, "guarded_cross");
+        assert_eq!(cross.matches("_mm_shuffle_ps").count(), 3, "{cross}");
+        assert!(cross.contains("_mm_set1_ps(0.5)"), "{cross}");
+        assert!(cross.contains("_mm_sub_ps"), "{cross}");
+        let conj = function_body(&src, "guarded_conj");
+        assert!(conj.contains("_mm_set1_ps(-2.0)"), "{conj}");
+        // No sum of four lanes: the doc does not speak of one.
+        let double = function_body(&src, "guarded_double");
+        assert!(double.contains("_mm_set1_ps(2.0)"), "{double}");
+        let doc = &src[..src.find("pub fn guarded_double").unwrap_or(0)];
+        let doc = &doc[doc.rfind("pub fn ").unwrap_or(0)..];
+        assert!(
+            doc.contains("(0 shuffles, 1 product, 0 sums and differences"),
+            "{doc}"
+        );
+        assert!(!doc.contains("four terms"), "{doc}");
+        for f in [
+            "guarded_uneven",
+            "guarded_tenth",
+            "guarded_large",
+            "guarded_named",
+        ] {
+            let body = function_body(&src, f);
+            assert!(!body.contains("_mm_"), "{f}: {body}");
+        }
         let project = emit(
             &dir,
             &format!("normalize_{layout}.rs"),

@@ -85,14 +85,31 @@ fn main() {
     // d = a·b in the pairs (s, x), (y, z): (5 + 12) + (21 + 32) = 70.
     let want = a.map(|x| x * (1.0 / (70.0 as T).sqrt()));
     assert!(same(guarded_scaled(a, b), want), "scaled a b ({LAYOUT})");
+    // ‖u‖ = 1.25: (0.75, -0, -0, -1) (-2 / 1.25) = (-1.2, +0, +0, 1.6), each the nearest value.
+    let conj = guarded_conj(u);
+    assert!(same(conj, quat(0.75 * (-2.0 / 1.25), 0.0, 0.0, 1.6)), "conj ({LAYOUT}): {conj:?}");
+    assert_eq!(guarded_conj(a), a, "conj, out of range ({LAYOUT})");
+    // d = (1·6 + 2·5) + (3·8 + 4·7) = 68: b (√68 - ½); for (4, 0, 0, 0) twice, d = 0.
+    let want = b.map(|x| x * ((68.0 as T).sqrt() - 0.5));
+    assert!(same(guarded_cross(a, b), want), "cross ({LAYOUT})");
+    assert_eq!(guarded_cross(d4, d4), d4, "cross, d ≤ 1 ({LAYOUT})");
+    assert_eq!(guarded_double(a), quat(2.0, 4.0, 6.0, 8.0), "double ({LAYOUT})");
+    assert_eq!(guarded_double(quat(9.0, 1.0, 0.0, 0.0)), quat(9.0, 1.0, 0.0, 0.0), "double, out of range ({LAYOUT})");
+    assert_eq!(guarded_named(u), quat(0.6, 0.0, 0.0, 0.8), "named ({LAYOUT})");
 
     // Bit for bit the scalar form's results, signed zeros, infinities and overflow included.
     let mut r = Rng(0x5EED);
     for n in 0..100_000 {
         let (a, b) = (r.quat(), r.quat());
         let k = r.component();
-        let pairs: [(&str, [T; 4], [T; 4]); 11] = [
+        let pairs: [(&str, [T; 4], [T; 4]); 17] = [
             ("guarded_unit", guarded_unit(a), scalar_only::guarded_unit(a)),
+            ("guarded_conj", guarded_conj(a), scalar_only::guarded_conj(a)),
+            ("guarded_cross", guarded_cross(a, b), scalar_only::guarded_cross(a, b)),
+            ("guarded_double", guarded_double(a), scalar_only::guarded_double(a)),
+            ("guarded_tenth", guarded_tenth(a), scalar_only::guarded_tenth(a)),
+            ("guarded_large", guarded_large(a), scalar_only::guarded_large(a)),
+            ("guarded_named", guarded_named(a), scalar_only::guarded_named(a)),
             ("guarded_scaled", guarded_scaled(a, b), scalar_only::guarded_scaled(a, b)),
             ("guarded_uneven", guarded_uneven(a), scalar_only::guarded_uneven(a)),
             ("clamped", clamped(a, b), scalar_only::clamped(a, b)),
