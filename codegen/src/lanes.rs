@@ -1,12 +1,15 @@
 //! Lane forms: four results computed four lanes at a time (SSE2), when they are one tree.
 //!
-//! A function whose four results (a quaternion, in storage order) are the same tree of sums,
-//! differences and negations, whose leaves at each place are, in every lane, a product of two
-//! factors (or one factor) drawn from one source each, is a *lane form*: each leaf place is one
-//! vector product of two shuffled source vectors, and each node one vector sum or difference.
-//! A source is a quaternion parameter (lane k of it is storage index k) or the values the
-//! scalar code computes first (at most four, placed in the lanes that need the fewest
-//! shuffles). The Hamilton product is one: scalar code compiled from its four sums needs nine to
+//! A function whose four results (a quaternion, in storage order; or the three of a 3-vector,
+//! lane 3 then free: it takes whatever tree the others have, and nothing reads it) are the same
+//! tree of sums, differences and negations, whose leaves at each place are, in every lane, a
+//! product of two factors (or one factor) drawn from one source each, is a *lane form*: each
+//! leaf place is one vector product of two shuffled source vectors, and each node one vector
+//! sum or difference. A source is a quaternion parameter (lane k of it is storage index k), a
+//! 3-vector parameter (lane k its component k, lane 3 its z again), or values computed first
+//! (at most four, placed in the lanes that need the fewest shuffles): by the scalar code, or,
+//! where they are a lane form themselves, by its vector code, a *stage* ([`Stage`]). `rotate`
+//! takes two stages: v + v in lanes, then t = (v + v) × p from them, then p + s t + v × t. The Hamilton product is one: scalar code compiled from its four sums needs nine to
 //! eleven shuffles, since where one lane subtracts while another adds the compiler blends both
 //! results (SSE2 has no `addsubps`); the lane form needs one shuffle per factor vector (seven)
 //! and flips signs with `xorps` (or, in a form of parameters only, a product by ±1, which
@@ -46,26 +49,33 @@ use crate::{ast, emit, Scalar};
 /// one vector.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Source {
+    /// A quaternion or 3-vector parameter (lane k: storage index k, or component k of the
+    /// vector, whose lane 3 repeats its z).
     Param(u16),
-    Computed,
+    /// The values of stage k ([`Stage`]).
+    Computed(u8),
     /// A value the vector code computes in all four lanes ([`Splat`]).
     Splat(Id),
 }
 
-/// One lane's factor: a component of a quaternion parameter or a computed value.
+/// One lane's factor: a component of a quaternion or 3-vector parameter or a computed value;
+/// in a lane whose value nothing reads (lane 3 of a 3-vector result), none.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Factor {
     Param(u16, u16),
     Computed(Id),
     Splat(Id),
+    Free,
 }
 
 impl Factor {
-    fn source(self) -> Source {
+    /// The source, before the stages are known (computed values as of stage 0).
+    fn source(self) -> Option<Source> {
         match self {
-            Factor::Param(p, _) => Source::Param(p),
-            Factor::Computed(_) => Source::Computed,
-            Factor::Splat(id) => Source::Splat(id),
+            Factor::Param(p, _) => Some(Source::Param(p)),
+            Factor::Computed(_) => Some(Source::Computed(0)),
+            Factor::Splat(id) => Some(Source::Splat(id)),
+            Factor::Free => None,
         }
     }
 }
@@ -79,7 +89,11 @@ enum Lane {
     Add(Box<Lane>, Box<Lane>),
     Sub(Box<Lane>, Box<Lane>),
     Neg(Box<Lane>),
+    /// A lane whose value nothing reads: it takes any tree.
+    Free,
 }
+
+static FREE: Lane = Lane::Free;
 
 /// A vector of four factors from one source.
 type Vector = (Source, [Factor; 4]);
@@ -117,15 +131,36 @@ pub struct LaneOps {
     pub lane_sums_read: usize,
 }
 
-/// A function's results as one tree over four lanes.
+/// A function's results as one tree over four lanes (or three, lane 3 free).
 pub struct LaneForm {
     tree: Tree,
-    /// The computed values, by lane of their vector.
-    computed: Vec<(Id, u16)>,
+    /// The lanes of the results.
+    care: [bool; 4],
+    /// The stages of the computed values the tree reads, deepest first ([`Stage`]).
+    stages: Vec<Stage>,
     /// The splats the tree reads, by node, with their computations.
     splats: BTreeMap<Id, Splat>,
     /// For a guarded form, the branch whose likely arm the tree is.
     guard: Option<Guard>,
+}
+
+/// Values that a tree reads, computed first, by lane of their vector (at most four): by the
+/// scalar code (a stage without a tree, only the deepest one), or, where they are a lane form
+/// themselves, by the vector code of their tree, which reads the stage before it (`rotate`:
+/// t = (v + v) × p in lanes from the lanes v + v, then p + s t + v × t).
+struct Stage {
+    values: Vec<(Id, u16)>,
+    tree: Option<Tree>,
+}
+
+impl Stage {
+    fn care(&self) -> [bool; 4] {
+        let mut care = [false; 4];
+        for (_, lane) in &self.values {
+            care[*lane as usize] = true;
+        }
+        care
+    }
 }
 
 /// The results are those of an `unlikely` branch: its rare arm runs as scalar code, out of
@@ -168,8 +203,8 @@ impl Reading<'_> {
     }
 }
 
-/// A factor: a quaternion parameter's component, possibly negated ((-x) y = -(x y), bit for
-/// bit), or any other value, computed by the scalar code.
+/// A factor: a quaternion or 3-vector parameter's component, possibly negated ((-x) y = -(x
+/// y), bit for bit), or any other value, computed first.
 fn factor(r: Reading, id: Id) -> (Factor, bool) {
     let (g, params) = (r.g, r.params);
     let id = r.resolve(id);
@@ -183,7 +218,7 @@ fn factor(r: Reading, id: Id) -> (Factor, bool) {
         Node::Input { param, index }
             if params
                 .get(*param as usize)
-                .is_some_and(|p| p.ty == Type::Quat) =>
+                .is_some_and(|p| matches!(p.ty, Type::Quat | Type::Vec3)) =>
         {
             (Factor::Param(*param, *index), neg)
         }
@@ -244,32 +279,41 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
     let stripped = lanes.map(strip);
     let neg = stripped.map(|(_, n)| n);
     let nodes = stripped.map(|(l, _)| l);
-    match nodes[0] {
+    // The first lane that has a value decides the node; free lanes take it.
+    let first = nodes.iter().position(|l| !matches!(l, Lane::Free))?;
+    match nodes[first] {
         Lane::Value(x0) => {
-            let mut x = [*x0; 4];
+            let px = x0.source()?;
+            let mut x = [Factor::Free; 4];
             for (k, node) in nodes.iter().enumerate() {
                 match node {
-                    Lane::Value(a) if a.source() == x0.source() => x[k] = *a,
+                    Lane::Free => {}
+                    Lane::Value(a) if a.source() == Some(px) => x[k] = *a,
                     _ => return None,
                 }
             }
             Some(Tree::Leaf {
-                x: (x0.source(), x),
+                x: (px, x),
                 y: None,
                 div: false,
                 neg,
             })
         }
         Lane::Mul(x0, y0) => {
-            let (px, py) = (x0.source(), y0.source());
-            let mut x = [*x0; 4];
-            let mut y = [*y0; 4];
+            let (px, py) = (x0.source()?, y0.source()?);
+            let mut x = [Factor::Free; 4];
+            let mut y = [Factor::Free; 4];
             for (k, node) in nodes.iter().enumerate() {
-                let Lane::Mul(a, b) = node else { return None };
-                // x * y = y * x: take each lane's factors in the order of lane 0's sources.
-                let (a, b) = if (a.source(), b.source()) == (px, py) {
+                let (a, b) = match node {
+                    Lane::Free => continue,
+                    Lane::Mul(a, b) => (a, b),
+                    _ => return None,
+                };
+                // x * y = y * x: take each lane's factors in the order of the first lane's
+                // sources.
+                let (a, b) = if (a.source(), b.source()) == (Some(px), Some(py)) {
                     (a, b)
-                } else if (b.source(), a.source()) == (px, py) {
+                } else if (b.source(), a.source()) == (Some(px), Some(py)) {
                     (b, a)
                 } else {
                     return None;
@@ -286,12 +330,13 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
         }
         // A quotient's operands keep their order.
         Lane::Div(x0, y0) => {
-            let (px, py) = (x0.source(), y0.source());
-            let mut x = [*x0; 4];
-            let mut y = [*y0; 4];
+            let (px, py) = (x0.source()?, y0.source()?);
+            let mut x = [Factor::Free; 4];
+            let mut y = [Factor::Free; 4];
             for (k, node) in nodes.iter().enumerate() {
                 match node {
-                    Lane::Div(a, b) if (a.source(), b.source()) == (px, py) => {
+                    Lane::Free => {}
+                    Lane::Div(a, b) if (a.source(), b.source()) == (Some(px), Some(py)) => {
                         x[k] = *a;
                         y[k] = *b;
                     }
@@ -311,8 +356,9 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
             let mut rs: Vec<&Lane> = Vec::new();
             for (k, node) in nodes.iter().enumerate() {
                 let (l, r, s) = match node {
-                    Lane::Add(l, r) => (l, r, false),
-                    Lane::Sub(l, r) => (l, r, true),
+                    Lane::Add(l, r) => (&**l, &**r, false),
+                    Lane::Sub(l, r) => (&**l, &**r, true),
+                    Lane::Free => (&FREE, &FREE, false),
                     _ => return None,
                 };
                 sub[k] = s;
@@ -328,7 +374,7 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
                 neg,
             })
         }
-        Lane::Neg(_) => None,
+        Lane::Neg(_) | Lane::Free => None,
     }
 }
 
@@ -348,6 +394,38 @@ impl Tree {
         }
     }
 
+    /// Makes the computed values the tree reads those of stage `level`.
+    fn read_stage(&mut self, level: u8) {
+        match self {
+            Tree::Leaf { x, y, .. } => {
+                for v in std::iter::once(x).chain(y.as_mut()) {
+                    if let Source::Computed(_) = v.0 {
+                        v.0 = Source::Computed(level);
+                    }
+                }
+            }
+            Tree::Bin { l, r, .. } => {
+                l.read_stage(level);
+                r.read_stage(level);
+            }
+        }
+    }
+
+    /// The computed values the tree reads, in the order first met, each once.
+    fn computed(&self) -> Vec<Id> {
+        let mut nodes: Vec<Id> = Vec::new();
+        self.vectors(&mut |v| {
+            for f in v.1 {
+                if let Factor::Computed(id) = f {
+                    if !nodes.contains(&id) {
+                        nodes.push(id);
+                    }
+                }
+            }
+        });
+        nodes
+    }
+
     /// The lanes in which the node's value is negated.
     fn neg(&self) -> [bool; 4] {
         match self {
@@ -363,8 +441,13 @@ impl Tree {
     }
 }
 
-/// The lane (storage index or place in the computed vector) of each of a vector's factors.
-fn indices(v: &Vector, computed: &[(Id, u16)]) -> [u16; 4] {
+/// The lane (storage index, component or place in a stage's vector) of each of a vector's
+/// factors.
+fn indices(v: &Vector, stages: &[Stage]) -> [u16; 4] {
+    let computed: &[(Id, u16)] = match v.0 {
+        Source::Computed(level) => stages.get(level as usize).map_or(&[], |s| &s.values),
+        _ => &[],
+    };
     let mut out = [0, 1, 2, 3];
     for (k, f) in v.1.iter().enumerate() {
         out[k] = match *f {
@@ -373,8 +456,8 @@ fn indices(v: &Vector, computed: &[(Id, u16)]) -> [u16; 4] {
                 .iter()
                 .find(|(c, _)| *c == id)
                 .map_or(0, |(_, lane)| *lane),
-            // A splat holds its value in every lane.
-            Factor::Splat(_) => k as u16,
+            // A splat holds its value in every lane; a free lane takes its own (no shuffle).
+            Factor::Splat(_) | Factor::Free => k as u16,
         };
     }
     out
@@ -562,13 +645,14 @@ fn guarded(g: &Graph, outputs: &[Id], params: &[Param], res: &emit::Resolver) ->
         .collect::<Option<_>>()?;
     let tree = merge([&lanes[0], &lanes[1], &lanes[2], &lanes[3]])?;
     let mut computed = false;
-    tree.vectors(&mut |v| computed |= v.0 == Source::Computed);
+    tree.vectors(&mut |v| computed |= matches!(v.0, Source::Computed(_)));
     if computed || !tree.has_product() {
         return None;
     }
     Some(LaneForm {
         tree,
-        computed: Vec::new(),
+        care: [true; 4],
+        stages: Vec::new(),
         splats: found.into_inner(),
         guard: Some(Guard {
             cond: *cond,
@@ -577,16 +661,91 @@ fn guarded(g: &Graph, outputs: &[Id], params: &[Param], res: &emit::Resolver) ->
     })
 }
 
-/// The shuffles a tree needs with the computed values in the given lanes.
-fn shuffles(tree: &Tree, computed: &[(Id, u16)]) -> usize {
+/// The distinct shuffles that a tree and the trees of its stages need, the stages' values in
+/// their lanes: a shuffle of one source to the same lanes is made once for all of them.
+fn shuffles(tree: &Tree, stages: &[Stage]) -> usize {
     let mut distinct: Vec<(Source, [u16; 4])> = Vec::new();
-    tree.vectors(&mut |v| {
-        let key = (v.0, indices(v, computed));
+    let mut add = |v: &Vector| {
+        let key = (v.0, indices(v, stages));
         if key.1 != [0, 1, 2, 3] && !distinct.contains(&key) {
             distinct.push(key);
         }
-    });
+    };
+    for t in stages.iter().filter_map(|s| s.tree.as_ref()) {
+        t.vectors(&mut add);
+    }
+    tree.vectors(&mut add);
     distinct.len()
+}
+
+/// How many stages of lane forms a form may take ([`Stage`]; `rotate` takes two: v + v, then
+/// t = (v + v) × p).
+const STAGES: usize = 2;
+
+/// The lanes of `values` (`None`: a lane whose value nothing reads) as one tree, and the stages
+/// of the computed values it reads, deepest first, placed in the lanes with the fewest shuffles
+/// in all (the first placement in lexicographic order among equals).
+fn staged(r: Reading, values: [Option<Id>; 4], depth: usize) -> Option<(Tree, Vec<Stage>)> {
+    let lanes: Vec<Lane> = values
+        .iter()
+        .map(|v| v.map_or(Some(Lane::Free), |id| lane(r, id, 0)))
+        .collect::<Option<_>>()?;
+    let mut tree = merge([&lanes[0], &lanes[1], &lanes[2], &lanes[3]])?;
+    let nodes = tree.computed();
+    if nodes.len() > 4 {
+        return None;
+    }
+    if nodes.is_empty() {
+        return Some((tree, Vec::new()));
+    }
+    let placed = |perm: &[u16]| {
+        let mut v = [None; 4];
+        for (id, lane) in nodes.iter().zip(perm) {
+            v[*lane as usize] = Some(*id);
+        }
+        v
+    };
+    let perms = permutations(nodes.len());
+    // Whether the computed values are a lane form of their own, and with how many stages below
+    // it, does not depend on their lanes. One that is a vector of computed values as they
+    // stand makes no progress.
+    let below = (depth < STAGES)
+        .then(|| staged(r, placed(&perms[0]), depth + 1))
+        .flatten()
+        .filter(|(t, _)| {
+            !matches!(
+                t,
+                Tree::Leaf {
+                    y: None,
+                    x: (Source::Computed(_), _),
+                    ..
+                }
+            )
+        })
+        .map(|(_, stages)| stages.len());
+    tree.read_stage(below.unwrap_or(0) as u8);
+    let mut best: Option<(usize, Vec<Stage>)> = None;
+    for perm in &perms {
+        let values: Vec<(Id, u16)> = nodes.iter().copied().zip(perm.iter().copied()).collect();
+        let stages = match below {
+            Some(n) => match staged(r, placed(perm), depth + 1) {
+                Some((inner, mut stages)) if stages.len() == n => {
+                    stages.push(Stage {
+                        values,
+                        tree: Some(inner),
+                    });
+                    stages
+                }
+                _ => continue,
+            },
+            None => vec![Stage { values, tree: None }],
+        };
+        let cost = shuffles(&tree, &stages);
+        if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+            best = Some((cost, stages));
+        }
+    }
+    best.map(|(_, stages)| (tree, stages))
 }
 
 /// Whether a parameter's name is one the SSE2 body binds or imports (the intrinsics).
@@ -602,18 +761,20 @@ fn clashes(params: &[Param]) -> bool {
     })
 }
 
-/// The lane form of `outputs`, if the four are one tree of sums, differences and negations
-/// whose leaves at each place are, in every lane, products of two factor vectors (or one
-/// factor vector) from one source each: a quaternion parameter, or at most four other values,
-/// computed first by the scalar code; or, if they are the values of an `unlikely` branch, its
-/// guarded form ([`guarded`]).
+/// The lane form of `outputs`, if the four (or three, a 3-vector's) are one tree of sums,
+/// differences and negations whose leaves at each place are, in every lane, products of two
+/// factor vectors (or one factor vector) from one source each: a quaternion or 3-vector
+/// parameter, or at most four other values computed first ([`Stage`]); or, if they are the
+/// values of an `unlikely` branch, its guarded form ([`guarded`]).
 pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm> {
-    if outputs.len() != 4 || clashes(params) {
+    if !(outputs.len() == 3 || outputs.len() == 4) || clashes(params) {
         return None;
     }
     let res = emit::Resolver::new(g, Scalar::F32);
-    if let Some(form) = guarded(g, outputs, params, &res) {
-        return Some(form);
+    if outputs.len() == 4 {
+        if let Some(form) = guarded(g, outputs, params, &res) {
+            return Some(form);
+        }
     }
     let reading = Reading {
         g,
@@ -621,41 +782,18 @@ pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm
         res: &res,
         splats: None,
     };
-    let lanes: Vec<Lane> = outputs
-        .iter()
-        .map(|&o| lane(reading, o, 0))
-        .collect::<Option<_>>()?;
-    let tree = merge([&lanes[0], &lanes[1], &lanes[2], &lanes[3]])?;
+    let mut values = [None; 4];
+    for (v, &o) in values.iter_mut().zip(outputs) {
+        *v = Some(o);
+    }
+    let (tree, stages) = staged(reading, values, 0)?;
     if !matches!(tree, Tree::Bin { .. }) || !tree.has_product() {
         return None;
     }
-    let mut nodes: Vec<Id> = Vec::new();
-    tree.vectors(&mut |v| {
-        for f in v.1 {
-            if let Factor::Computed(id) = f {
-                if !nodes.contains(&id) {
-                    nodes.push(id);
-                }
-            }
-        }
-    });
-    if nodes.len() > 4 {
-        return None;
-    }
-    // The lanes of the computed values: the assignment with the fewest shuffles, the first in
-    // lexicographic order among equals.
-    let mut best: Option<(usize, Vec<(Id, u16)>)> = None;
-    for perm in permutations(nodes.len()) {
-        let computed: Vec<(Id, u16)> = nodes.iter().copied().zip(perm).collect();
-        let cost = shuffles(&tree, &computed);
-        if best.as_ref().is_none_or(|(c, _)| cost < *c) {
-            best = Some((cost, computed));
-        }
-    }
-    let computed = best.map(|(_, c)| c).unwrap_or_default();
     Some(LaneForm {
         tree,
-        computed,
+        care: values.map(|v| v.is_some()),
+        stages,
         splats: BTreeMap::new(),
         guard: None,
     })
@@ -685,7 +823,10 @@ fn permutations(n: usize) -> Vec<Vec<u16>> {
 struct Writer<'a> {
     g: &'a Graph,
     params: &'a [Param],
-    computed: &'a [(Id, u16)],
+    stages: &'a [Stage],
+    /// The lanes whose values the tree being written is for: the others' sign flips are left
+    /// out, and they do not vote on a node's operation.
+    care: [bool; 4],
     stmts: Vec<TokenStream>,
     shuffles: BTreeMap<(Source, [u16; 4]), Ident>,
     loaded: BTreeMap<Source, Ident>,
@@ -695,7 +836,8 @@ struct Writer<'a> {
     splat_trees: &'a BTreeMap<Id, Splat>,
     /// The splats computed, by node.
     splats: BTreeMap<Id, Ident>,
-    /// Whether a splat was asked for that the form does not hold: the body is then not used.
+    /// Whether a splat or a stage was asked for that the form does not hold: the body is then
+    /// not used.
     missing: bool,
     counter: usize,
     ops: LaneOps,
@@ -712,17 +854,42 @@ impl Writer<'_> {
         if let Some(v) = self.loaded.get(&src) {
             return v.clone();
         }
-        let (name, v) = match src {
-            Source::Param(p) => {
-                let name = &self.params[p as usize].name;
-                (format_ident!("{name}"), format_ident!("{name}_v"))
-            }
-            Source::Computed | Source::Splat(_) => {
-                (format_ident!("computed"), format_ident!("computed_v"))
+        let scalar_stage =
+            |level: u8| level == 0 && self.stages.first().is_some_and(|s| s.tree.is_none());
+        let (name, v, vec3) = match src {
+            Source::Param(p) => match self.params.get(p as usize) {
+                Some(param) => {
+                    let name = &param.name;
+                    (
+                        format_ident!("{name}"),
+                        format_ident!("{name}_v"),
+                        param.ty == Type::Vec3,
+                    )
+                }
+                None => {
+                    self.missing = true;
+                    return self.fresh();
+                }
+            },
+            Source::Computed(level) if scalar_stage(level) => (
+                format_ident!("computed"),
+                format_ident!("computed_v"),
+                false,
+            ),
+            // A stage of lanes is in `loaded` before any tree reads it; a splat is no vector
+            // to load.
+            Source::Computed(_) | Source::Splat(_) => {
+                self.missing = true;
+                return self.fresh();
             }
         };
-        self.stmts
-            .push(quote! { let #v = _mm_loadu_ps(#name.as_ptr()); });
+        // A 3-vector's lane 3 repeats its z: a value like the others, for the lane nothing
+        // reads.
+        self.stmts.push(if vec3 {
+            quote! { let #v = _mm_set_ps(#name[2], #name[2], #name[1], #name[0]); }
+        } else {
+            quote! { let #v = _mm_loadu_ps(#name.as_ptr()); }
+        });
         self.loaded.insert(src, v.clone());
         v
     }
@@ -739,7 +906,7 @@ impl Writer<'_> {
                 }
             };
         }
-        let idx = indices(v, self.computed);
+        let idx = indices(v, self.stages);
         let base = self.load(v.0);
         if idx == [0, 1, 2, 3] {
             return base;
@@ -845,10 +1012,11 @@ impl Writer<'_> {
     /// the path to the result, and the flips by product measured 1% slower: `xorps` there
     /// (BENCHMARKS.md, 30).
     fn flip(&mut self, v: Ident, mask: [bool; 4], param: bool) -> Ident {
+        let mask = and(mask, self.care);
         if !mask.iter().any(|&m| m) {
             return v;
         }
-        let by_product = param && self.computed.is_empty();
+        let by_product = param && self.stages.is_empty();
         if let Some(f) = self.flipped.get(&(v.to_string(), mask)) {
             return f.clone();
         }
@@ -894,7 +1062,7 @@ impl Writer<'_> {
                 div,
                 neg,
             } => {
-                let mask = xor(*neg, extra);
+                let mask = and(xor(*neg, extra), self.care);
                 let (mut a, mut b) = (self.vector(x), self.vector(y));
                 let flipped = |w: &Self, v: &Ident| w.flipped.contains_key(&(v.to_string(), mask));
                 let param = |v: &Vector| matches!(v.0, Source::Param(_));
@@ -921,8 +1089,9 @@ impl Writer<'_> {
                 // (x - y = x + (-y), x + y = x - (-y)). Taken with the operand's own negation,
                 // lane k subtracts the operand's unnegated value where `sub` and `neg` differ:
                 // the operation most lanes then need leaves the fewest lanes to flip.
-                let wants = xor(*sub, r.neg());
-                let as_sub = wants.iter().filter(|&&s| s).count() > 2;
+                let wants = and(xor(*sub, r.neg()), self.care);
+                let cared = self.care.iter().filter(|&&c| c).count();
+                let as_sub = 2 * wants.iter().filter(|&&s| s).count() > cared;
                 let b = self.tree(r, sub.map(|s| s != as_sub));
                 let v = self.fresh();
                 self.stmts.push(if as_sub {
@@ -942,6 +1111,11 @@ fn xor(a: [bool; 4], b: [bool; 4]) -> [bool; 4] {
     [a[0] != b[0], a[1] != b[1], a[2] != b[2], a[3] != b[3]]
 }
 
+/// Lane by lane, a and b.
+fn and(a: [bool; 4], b: [bool; 4]) -> [bool; 4] {
+    [a[0] && b[0], a[1] && b[1], a[2] && b[2], a[3] && b[3]]
+}
+
 impl LaneForm {
     /// The body of an `f32` function computing the form with SSE2, and what it costs: the
     /// scalar code of the computed values (if any), then the vector code. None where the form
@@ -955,7 +1129,8 @@ impl LaneForm {
         let w = Writer {
             g,
             params,
-            computed: &self.computed,
+            stages: &self.stages,
+            care: self.care,
             stmts: Vec::new(),
             shuffles: BTreeMap::new(),
             loaded: BTreeMap::new(),
@@ -973,38 +1148,56 @@ impl LaneForm {
         (!missing).then_some((body, ops))
     }
 
-    /// The body of a form that is not guarded, and what it costs.
+    /// The body of a form that is not guarded, and what it costs: the scalar code of the
+    /// deepest stage, if it is not one of lanes, then the vector code of the other stages and of
+    /// the results.
     fn plain_body(&self, mut w: Writer, layout: Layout) -> (TokenStream, LaneOps, bool) {
         let (g, params) = (w.g, w.params);
+        let mut prelude = quote! {};
+        let mut scalar_stage = false;
+        for (level, stage) in self.stages.iter().enumerate() {
+            match &stage.tree {
+                Some(tree) => {
+                    w.care = stage.care();
+                    let v = w.tree(tree, [false; 4]);
+                    w.loaded.insert(Source::Computed(level as u8), v);
+                }
+                None if level == 0 => {
+                    let ids: Vec<Id> = stage.values.iter().map(|(id, _)| *id).collect();
+                    let (pre, exprs) =
+                        emit::emit(g, &ids, params, layout, Scalar::F32).into_parts();
+                    let mut elems = vec![quote! { 0.0 }; 4];
+                    for (e, (_, lane)) in exprs.iter().zip(&stage.values) {
+                        elems[*lane as usize] = e.to_token_stream();
+                    }
+                    prelude = quote! {
+                        #(#pre)*
+                        let computed: [f32; 4] = [#(#elems),*];
+                    };
+                    scalar_stage = true;
+                }
+                None => w.missing = true,
+            }
+        }
+        w.care = self.care;
         let v = w.tree(&self.tree, [false; 4]);
         let stmts = w.stmts;
-        let prelude = if self.computed.is_empty() {
-            quote! {}
-        } else {
-            let ids: Vec<Id> = self.computed.iter().map(|(id, _)| *id).collect();
-            let (pre, exprs) = emit::emit(g, &ids, params, layout, Scalar::F32).into_parts();
-            let mut elems = vec![quote! { 0.0 }; 4];
-            for (e, (_, lane)) in exprs.iter().zip(&self.computed) {
-                elems[*lane as usize] = e.to_token_stream();
-            }
-            quote! {
-                #(#pre)*
-                let computed: [f32; 4] = [#(#elems),*];
-            }
-        };
         // The scalar prelude reads or discards every parameter; without one, those not loaded
         // are discarded here.
         let unused: Vec<TokenStream> = params
             .iter()
             .enumerate()
-            .filter(|(i, _)| {
-                self.computed.is_empty() && !w.loaded.contains_key(&Source::Param(*i as u16))
-            })
+            .filter(|(i, _)| !scalar_stage && !w.loaded.contains_key(&Source::Param(*i as u16)))
             .map(|(_, p)| {
                 let n = format_ident!("{}", p.name);
                 quote! { let _ = #n; }
             })
             .collect();
+        let result = if self.care[3] {
+            quote! { out }
+        } else {
+            quote! { [out[0], out[1], out[2]] }
+        };
         let body = quote! {
             use core::arch::x86_64::*;
             #prelude
@@ -1014,7 +1207,7 @@ impl LaneForm {
                 #(#stmts)*
                 _mm_storeu_ps(out.as_mut_ptr(), #v);
             }
-            out
+            #result
         };
         (body, w.ops, w.missing)
     }

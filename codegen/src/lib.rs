@@ -221,7 +221,7 @@ fn function_from(
     let e = &spec.entries[idx];
     let x = &graphs.body;
     let body = emit::emit(&x.graph, &x.outputs, &e.params, layout, scalar);
-    let lane_form = (lanes && scalar == Scalar::F32 && e.ret == Type::Quat)
+    let lane_form = (lanes && scalar == Scalar::F32 && matches!(e.ret, Type::Quat | Type::Vec3))
         .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
         .flatten()
         .and_then(|form| {
@@ -280,6 +280,17 @@ fn function_from(
                     n(lops.square_roots, "square root", "square roots"),
                     n(lops.divisions, "division", "divisions"),
                     n(lops.sign_flips, "sign flip", "sign flips"),
+                )
+            } else if e.ret == Type::Vec3 {
+                format!(
+                    "On x86-64 the three components are computed at once with SSE2, in three \
+                     lanes of four ({} shuffles, {} products, {} sums and differences, {} sign \
+                     flips), the fourth lane's value unread: the same products summed in the \
+                     same order as the scalar form used elsewhere, so the same results, bit for \
+                     bit (`codegen/src/lanes.rs`). A 3-vector operand is set into a vector with \
+                     its z twice. Its `unsafe` block is the loads and the store to `[f32; 4]` \
+                     that SSE2 intrinsics take.",
+                    lops.shuffles, lops.products, lops.sums, lops.sign_flips
                 )
             } else {
                 format!(

@@ -300,6 +300,19 @@ fn main() {
                 "case {n}: {name}({a:?}, {b:?}, {w:?}, {t:?}) = {got:?}, scalar {want:?}"
             );
         }
+        // Three lanes of four: the fourth is padded so that the same comparison applies.
+        let pad = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
+        let results = [
+            ("rotate", lanes::rotate(a, w), scalar::rotate(a, w)),
+            ("rotate unit", lanes::rotate(ua, w), scalar::rotate(ua, w)),
+            ("rotate_inverse", lanes::rotate_inverse(a, w), scalar::rotate_inverse(a, w)),
+        ];
+        for (name, got, want) in results {
+            assert!(
+                same(pad(got), pad(want)),
+                "case {n}: {name}({a:?}, {w:?}) = {got:?}, scalar {want:?}"
+            );
+        }
     }
     println!("ok");
 }
@@ -315,7 +328,7 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
     }
     for layout in ["sv", "vs"] {
         let dir = scratch(&format!("lanes_{layout}"));
-        let functions = "mul,normalize,step,integrate,slerp,slerp_shortest";
+        let functions = "mul,normalize,step,integrate,slerp,slerp_shortest,rotate,rotate_inverse";
         let args = [
             "--layout",
             layout,
@@ -326,7 +339,18 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
         ];
         let lanes = emit(&dir, "lanes.rs", &args);
         let scalar = emit(&dir, "scalar.rs", &[&args[..], &["--scalar-only"]].concat());
-        assert_eq!(lanes.matches("_mm_storeu_ps").count(), 6, "{lanes}");
+        assert_eq!(lanes.matches("_mm_storeu_ps").count(), 8, "{lanes}");
+        // rotate in two stages of lanes: v + v, then t = (v + v) × p, then p + s t + v × t.
+        for f in ["rotate", "rotate_inverse"] {
+            let body = function_body(&lanes, f);
+            assert_eq!(body.matches("_mm_shuffle_ps").count(), 7, "{body}");
+            assert_eq!(body.matches("_mm_mul_ps").count(), 5, "{body}");
+            assert!(
+                body.contains("_mm_set_ps(p[2], p[2], p[1], p[0])"),
+                "{body}"
+            );
+            assert!(body.contains("[out[0], out[1], out[2]]"), "{body}");
+        }
         assert!(!scalar.contains("_mm_"), "{scalar}");
         assert!(
             scalar.contains("--scalar-only"),
@@ -1513,5 +1537,56 @@ pub fn guard_probe(a: Scalar) -> Scalar {
         );
         assert!(src.contains(ops), "{scalar}: {src}");
         compile(&dir, "probe.rs", "lib");
+    }
+}
+
+/// Lane forms of 3-vectors: `turn` (the project's `rotate`) in two stages of lanes, `tilt`
+/// with one lane adding where two subtract, `lifted` over values the scalar code computes.
+#[test]
+fn three_vector_results_take_three_lanes_of_four() {
+    let dir = scratch("three_lanes");
+    let spec = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/examples/run/lanes.qspec"
+    );
+    for layout in ["sv", "vs"] {
+        let src = emit(
+            &dir,
+            &format!("three_{layout}.rs"),
+            &[
+                "--layout",
+                layout,
+                "--scalar",
+                "f32",
+                "--spec",
+                spec,
+                "--functions",
+                "turn,tilt,lifted",
+            ],
+        );
+        let turn = function_body(&src, "turn");
+        // v + v and the shuffles of v, t and p: no scalar code before the vectors.
+        assert_eq!(turn.matches("_mm_shuffle_ps").count(), 7, "{turn}");
+        assert_eq!(turn.matches("_mm_mul_ps").count(), 5, "{turn}");
+        assert_eq!(turn.matches("_mm_add_ps").count(), 3, "{turn}");
+        assert_eq!(turn.matches("_mm_sub_ps").count(), 2, "{turn}");
+        assert!(!turn.contains("computed"), "{turn}");
+        let tilt = function_body(&src, "tilt");
+        // One sign flip, of lane 0 only (the free lane takes none), and one subtraction.
+        assert_eq!(
+            tilt.matches("_mm_set_ps(1.0, 1.0, 1.0, -1.0)").count(),
+            1,
+            "{tilt}"
+        );
+        assert_eq!(tilt.matches("_mm_sub_ps").count(), 1, "{tilt}");
+        assert!(!tilt.contains("_mm_add_ps"), "{tilt}");
+        let lifted = function_body(&src, "lifted");
+        assert!(
+            lifted.contains("let computed: [f32; 4] = [math::sqrt(k), k + 1.0, k, 0.0];"),
+            "{lifted}"
+        );
+        for body in [turn, tilt, lifted] {
+            assert!(body.contains("[out[0], out[1], out[2]]"), "{body}");
+        }
     }
 }

@@ -97,6 +97,14 @@ fn main() {
     assert_eq!(guarded_double(quat(9.0, 1.0, 0.0, 0.0)), quat(9.0, 1.0, 0.0, 0.0), "double, out of range ({LAYOUT})");
     assert_eq!(guarded_named(u), quat(0.6, 0.0, 0.0, 0.8), "named ({LAYOUT})");
 
+    // 3-vector results: 180° about z takes (1, 2, 3) to (-1, -2, 3); (1, 2, 3, 4) and (1, 2, 3)
+    // give (2·2 + 1·3, 3·3 - 1·1, 4·1 - 1·2) in `tilt`, (√4 + 2, 5·2 + 3, 4·3 + 4) in `lifted`.
+    let p = [1.0, 2.0, 3.0];
+    assert_eq!(turn(quat(1.0, 0.0, 0.0, 0.0), p), p, "turn, identity ({LAYOUT})");
+    assert_eq!(turn(quat(0.0, 0.0, 0.0, 1.0), p), [-1.0, -2.0, 3.0], "turn, half turn ({LAYOUT})");
+    assert_eq!(tilt(a, p), [7.0, 8.0, 2.0], "tilt ({LAYOUT})");
+    assert_eq!(lifted(a, p, 4.0), [4.0, 13.0, 16.0], "lifted ({LAYOUT})");
+
     // Bit for bit the scalar form's results, signed zeros, infinities and overflow included.
     let mut r = Rng(0x5EED);
     for n in 0..100_000 {
@@ -125,6 +133,19 @@ fn main() {
             assert!(
                 same(got, want),
                 "{name} ({LAYOUT}), case {n}: {a:?} {b:?}: {got:?}, the scalar form {want:?}"
+            );
+        }
+        let p = [r.component(), r.component(), r.component()];
+        let pad = |v: [T; 3]| [v[0], v[1], v[2], 0.0];
+        let triples: [(&str, [T; 3], [T; 3]); 3] = [
+            ("turn", turn(a, p), scalar_only::turn(a, p)),
+            ("tilt", tilt(a, p), scalar_only::tilt(a, p)),
+            ("lifted", lifted(a, p, k), scalar_only::lifted(a, p, k)),
+        ];
+        for (name, got, want) in triples {
+            assert!(
+                same(pad(got), pad(want)),
+                "{name} ({LAYOUT}), case {n}: {a:?} {p:?} {k:?}: {got:?}, the scalar form {want:?}"
             );
         }
     }
