@@ -9,7 +9,9 @@
 //! 3-vector parameter (lane k its component k, lane 3 its z again), or values computed first
 //! (at most four, placed in the lanes that need the fewest shuffles): by the scalar code, or,
 //! where they are a lane form themselves, by its vector code, a *stage* ([`Stage`]). `rotate`
-//! takes two stages: v + v in lanes, then t = (v + v) × p from them, then p + s t + v × t. The Hamilton product is one: scalar code compiled from its four sums needs nine to
+//! takes two stages: v + v in lanes, then t = (v + v) × p from them, then p + s t + v × t.
+//!
+//! The Hamilton product is a lane form: scalar code compiled from its four sums needs nine to
 //! eleven shuffles, since where one lane subtracts while another adds the compiler blends both
 //! results (SSE2 has no `addsubps`); the lane form needs one shuffle per factor vector (seven)
 //! and flips signs with `xorps` (or, in a form of parameters only, a product by ±1, which
@@ -52,7 +54,7 @@ enum Source {
     /// A quaternion or 3-vector parameter (lane k: storage index k, or component k of the
     /// vector, whose lane 3 repeats its z).
     Param(u16),
-    /// The values of stage k ([`Stage`]).
+    /// The values of stage k ([`Stage`]), gathered into one vector.
     Computed(u8),
     /// A value the vector code computes in all four lanes ([`Splat`]).
     Splat(Id),
@@ -129,6 +131,8 @@ pub struct LaneOps {
     pub lane_sums: usize,
     /// Of those, the ones the condition of a guarded form reads.
     pub lane_sums_read: usize,
+    /// The 3-vector parameters set into vectors (`_mm_set_ps`, z twice).
+    pub vec3_sets: usize,
 }
 
 /// A function's results as one tree over four lanes (or three, lane 3 free).
@@ -442,8 +446,8 @@ impl Tree {
 }
 
 /// The lane (storage index, component or place in a stage's vector) of each of a vector's
-/// factors.
-fn indices(v: &Vector, stages: &[Stage]) -> [u16; 4] {
+/// factors; None for a computed value that its stage does not place.
+fn indices(v: &Vector, stages: &[Stage]) -> Option<[u16; 4]> {
     let computed: &[(Id, u16)] = match v.0 {
         Source::Computed(level) => stages.get(level as usize).map_or(&[], |s| &s.values),
         _ => &[],
@@ -452,15 +456,12 @@ fn indices(v: &Vector, stages: &[Stage]) -> [u16; 4] {
     for (k, f) in v.1.iter().enumerate() {
         out[k] = match *f {
             Factor::Param(_, i) => i,
-            Factor::Computed(id) => computed
-                .iter()
-                .find(|(c, _)| *c == id)
-                .map_or(0, |(_, lane)| *lane),
+            Factor::Computed(id) => computed.iter().find(|(c, _)| *c == id)?.1,
             // A splat holds its value in every lane; a free lane takes its own (no shuffle).
             Factor::Splat(_) | Factor::Free => k as u16,
         };
     }
-    out
+    Some(out)
 }
 
 /// A sum of four terms in two pairs, (a + b) + (c + d) in any order of each sum's operands,
@@ -665,17 +666,22 @@ fn guarded(g: &Graph, outputs: &[Id], params: &[Param], res: &emit::Resolver) ->
 /// their lanes: a shuffle of one source to the same lanes is made once for all of them.
 fn shuffles(tree: &Tree, stages: &[Stage]) -> usize {
     let mut distinct: Vec<(Source, [u16; 4])> = Vec::new();
-    let mut add = |v: &Vector| {
-        let key = (v.0, indices(v, stages));
-        if key.1 != [0, 1, 2, 3] && !distinct.contains(&key) {
-            distinct.push(key);
+    let mut unplaced = 0;
+    let mut add = |v: &Vector| match indices(v, stages) {
+        Some(idx) => {
+            let key = (v.0, idx);
+            if idx != [0, 1, 2, 3] && !distinct.contains(&key) {
+                distinct.push(key);
+            }
         }
+        None => unplaced += 1,
     };
     for t in stages.iter().filter_map(|s| s.tree.as_ref()) {
         t.vectors(&mut add);
     }
     tree.vectors(&mut add);
-    distinct.len()
+    // (None that `staged` builds: its stages place every value their trees read.)
+    distinct.len() + 1000 * unplaced
 }
 
 /// How many stages of lane forms a form may take ([`Stage`]; `rotate` takes two: v + v, then
@@ -683,8 +689,10 @@ fn shuffles(tree: &Tree, stages: &[Stage]) -> usize {
 const STAGES: usize = 2;
 
 /// The lanes of `values` (`None`: a lane whose value nothing reads) as one tree, and the stages
-/// of the computed values it reads, deepest first, placed in the lanes with the fewest shuffles
-/// in all (the first placement in lexicographic order among equals).
+/// of the computed values it reads, deepest first. The values of each stage are placed in the
+/// lanes with the fewest shuffles in the tree that reads them and the stages below it, the
+/// stages below placed first for their own tree (the first placement in lexicographic order
+/// among equals).
 fn staged(r: Reading, values: [Option<Id>; 4], depth: usize) -> Option<(Tree, Vec<Stage>)> {
     let lanes: Vec<Lane> = values
         .iter()
@@ -748,10 +756,12 @@ fn staged(r: Reading, values: [Option<Id>; 4], depth: usize) -> Option<(Tree, Ve
     best.map(|(_, stages)| (tree, stages))
 }
 
-/// Whether a parameter's name is one the SSE2 body binds or imports (the intrinsics).
+/// Whether a parameter's name is one the SSE2 body binds or imports (the intrinsics): the
+/// names of its own, and `x_v`, a loaded parameter x's vector.
 fn clashes(params: &[Param]) -> bool {
     params.iter().any(|p| {
         p.name == "computed"
+            || p.name == "computed_v"
             || p.name == "out"
             || p.name.starts_with("simd")
             || p.name.starts_with('_')
@@ -885,6 +895,7 @@ impl Writer<'_> {
         };
         // A 3-vector's lane 3 repeats its z: a value like the others, for the lane nothing
         // reads.
+        self.ops.vec3_sets += usize::from(vec3);
         self.stmts.push(if vec3 {
             quote! { let #v = _mm_set_ps(#name[2], #name[2], #name[1], #name[0]); }
         } else {
@@ -906,7 +917,10 @@ impl Writer<'_> {
                 }
             };
         }
-        let idx = indices(v, self.stages);
+        let Some(idx) = indices(v, self.stages) else {
+            self.missing = true;
+            return self.fresh();
+        };
         let base = self.load(v.0);
         if idx == [0, 1, 2, 3] {
             return base;
@@ -1118,8 +1132,9 @@ fn and(a: [bool; 4], b: [bool; 4]) -> [bool; 4] {
 
 impl LaneForm {
     /// The body of an `f32` function computing the form with SSE2, and what it costs: the
-    /// scalar code of the computed values (if any), then the vector code. None where the form
-    /// reads a splat it does not hold (which `guarded` rules out): the scalar code is used.
+    /// scalar code of the deepest stage (if it is one of scalar code), then the vector code.
+    /// None where the form reads a splat or a stage's value it does not hold (which
+    /// `guarded` and `staged` rule out): the scalar code is used.
     pub fn sse2_body(
         &self,
         g: &Graph,

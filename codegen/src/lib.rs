@@ -281,26 +281,32 @@ fn function_from(
                     n(lops.divisions, "division", "divisions"),
                     n(lops.sign_flips, "sign flip", "sign flips"),
                 )
-            } else if e.ret == Type::Vec3 {
-                format!(
-                    "On x86-64 the three components are computed at once with SSE2, in three \
-                     lanes of four ({} shuffles, {} products, {} sums and differences, {} sign \
-                     flips), the fourth lane's value unread: the same products summed in the \
-                     same order as the scalar form used elsewhere, so the same results, bit for \
-                     bit (`codegen/src/lanes.rs`). A 3-vector operand is set into a vector with \
-                     its z twice. Its `unsafe` block is the loads and the store to `[f32; 4]` \
-                     that SSE2 intrinsics take.",
-                    lops.shuffles, lops.products, lops.sums, lops.sign_flips
-                )
             } else {
-                format!(
-                    "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \
-                     products, {} sums and differences, {} sign flips, by `xorps` or by a product by ±1): \
-                     the same products summed in the same order as the scalar form used elsewhere, \
-                     so the same results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the store \
-                     to `[f32; 4]` that SSE2 intrinsics take.",
-                    lops.shuffles, lops.products, lops.sums, lops.sign_flips
-                )
+                let set = if lops.vec3_sets > 0 {
+                    " A 3-vector operand is set into a vector with its z twice."
+                } else {
+                    ""
+                };
+                if e.ret == Type::Vec3 {
+                    format!(
+                        "On x86-64 the three components are computed at once with SSE2, in three \
+                         lanes of four ({} shuffles, {} products, {} sums and differences, {} \
+                         sign flips), the fourth lane's value unread: the same products summed in \
+                         the same order as the scalar form used elsewhere, so the same results, \
+                         bit for bit (`codegen/src/lanes.rs`).{set} Its `unsafe` block is the \
+                         loads and the store to `[f32; 4]` that SSE2 intrinsics take.",
+                        lops.shuffles, lops.products, lops.sums, lops.sign_flips
+                    )
+                } else {
+                    format!(
+                        "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \
+                         products, {} sums and differences, {} sign flips, by `xorps` or by a product by ±1): \
+                         the same products summed in the same order as the scalar form used elsewhere, \
+                         so the same results, bit for bit (`codegen/src/lanes.rs`).{set} Its `unsafe` block is the loads from and the store \
+                         to `[f32; 4]` that SSE2 intrinsics take.",
+                        lops.shuffles, lops.products, lops.sums, lops.sign_flips
+                    )
+                }
             });
             // Only the SSE2 form is parsed from tokens; the scalar form is syn's tree already.
             let sse2 = quote! {

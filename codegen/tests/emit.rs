@@ -1561,7 +1561,7 @@ fn three_vector_results_take_three_lanes_of_four() {
                 "--spec",
                 spec,
                 "--functions",
-                "turn,tilt,lifted",
+                "turn,tilt,lifted,spun,crossed,named_vector",
             ],
         );
         let turn = function_body(&src, "turn");
@@ -1588,5 +1588,18 @@ fn three_vector_results_take_three_lanes_of_four() {
         for body in [turn, tilt, lifted] {
             assert!(body.contains("[out[0], out[1], out[2]]"), "{body}");
         }
+        // A quaternion result over a 3-vector parameter; a stage of lanes over the scalar
+        // stage; and a parameter named as the scalar stage's vector, which keeps scalar code.
+        let spun = function_body(&src, "spun");
+        assert!(
+            spun.contains("_mm_set_ps(w[2], w[2], w[1], w[0])"),
+            "{spun}"
+        );
+        assert!(!spun.contains("[out[0], out[1], out[2]]"), "{spun}");
+        let crossed = function_body(&src, "crossed");
+        assert!(crossed.contains("let computed: [f32; 4]"), "{crossed}");
+        assert_eq!(crossed.matches("_mm_mul_ps").count(), 3, "{crossed}");
+        let named = function_body(&src, "named_vector");
+        assert!(!named.contains("_mm_"), "{named}");
     }
 }

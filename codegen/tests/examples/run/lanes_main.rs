@@ -104,6 +104,11 @@ fn main() {
     assert_eq!(turn(quat(0.0, 0.0, 0.0, 1.0), p), [-1.0, -2.0, 3.0], "turn, half turn ({LAYOUT})");
     assert_eq!(tilt(a, p), [7.0, 8.0, 2.0], "tilt ({LAYOUT})");
     assert_eq!(lifted(a, p, 4.0), [4.0, 13.0, 16.0], "lifted ({LAYOUT})");
+    // (1, [1, 2, 3]) ⊗ (1, 2, 3, 4) = (1 - 20, (2, 3, 4) + (1, 2, 3) + (-1, 2, -1)).
+    assert_eq!(spun(a, p), quat(-19.0, 2.0, 7.0, 6.0), "spun ({LAYOUT})");
+    // u = (2·2, 5·3, 4·4), p + u × p = (1, 2, 3) + (13, 4, -7).
+    assert_eq!(crossed(a, p, 4.0), [14.0, 6.0, -4.0], "crossed ({LAYOUT})");
+    assert_eq!(named_vector(a, p, 2.0), [4.0, 9.0, 16.0], "named_vector ({LAYOUT})");
 
     // Bit for bit the scalar form's results, signed zeros, infinities and overflow included.
     let mut r = Rng(0x5EED);
@@ -137,7 +142,15 @@ fn main() {
         }
         let p = [r.component(), r.component(), r.component()];
         let pad = |v: [T; 3]| [v[0], v[1], v[2], 0.0];
-        let triples: [(&str, [T; 3], [T; 3]); 3] = [
+        assert!(
+            same(spun(a, p), scalar_only::spun(a, p)),
+            "spun ({LAYOUT}), case {n}: {a:?} {p:?}: {:?}, the scalar form {:?}",
+            spun(a, p),
+            scalar_only::spun(a, p)
+        );
+        let triples: [(&str, [T; 3], [T; 3]); 5] = [
+            ("crossed", crossed(a, p, k), scalar_only::crossed(a, p, k)),
+            ("named_vector", named_vector(a, p, k), scalar_only::named_vector(a, p, k)),
             ("turn", turn(a, p), scalar_only::turn(a, p)),
             ("tilt", tilt(a, p), scalar_only::tilt(a, p)),
             ("lifted", lifted(a, p, k), scalar_only::lifted(a, p, k)),
