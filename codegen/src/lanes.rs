@@ -303,21 +303,22 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
                 neg,
             })
         }
-        Lane::Mul(x0, y0) => {
+        Lane::Mul(x0, y0) | Lane::Div(x0, y0) => {
+            let div = matches!(nodes[first], Lane::Div(..));
             let (px, py) = (x0.source()?, y0.source()?);
             let mut x = [Factor::Free; 4];
             let mut y = [Factor::Free; 4];
             for (k, node) in nodes.iter().enumerate() {
-                let (a, b) = match node {
-                    Lane::Free => continue,
-                    Lane::Mul(a, b) => (a, b),
+                let (a, b) = match (node, div) {
+                    (Lane::Free, _) => continue,
+                    (Lane::Mul(a, b), false) | (Lane::Div(a, b), true) => (a, b),
                     _ => return None,
                 };
                 // x * y = y * x: take each lane's factors in the order of the first lane's
-                // sources.
+                // sources. A quotient's operands keep their order.
                 let (a, b) = if (a.source(), b.source()) == (Some(px), Some(py)) {
                     (a, b)
-                } else if (b.source(), a.source()) == (Some(px), Some(py)) {
+                } else if !div && (b.source(), a.source()) == (Some(px), Some(py)) {
                     (b, a)
                 } else {
                     return None;
@@ -328,29 +329,7 @@ fn merge(lanes: [&Lane; 4]) -> Option<Tree> {
             Some(Tree::Leaf {
                 x: (px, x),
                 y: Some((py, y)),
-                div: false,
-                neg,
-            })
-        }
-        // A quotient's operands keep their order.
-        Lane::Div(x0, y0) => {
-            let (px, py) = (x0.source()?, y0.source()?);
-            let mut x = [Factor::Free; 4];
-            let mut y = [Factor::Free; 4];
-            for (k, node) in nodes.iter().enumerate() {
-                match node {
-                    Lane::Free => {}
-                    Lane::Div(a, b) if (a.source(), b.source()) == (Some(px), Some(py)) => {
-                        x[k] = *a;
-                        y[k] = *b;
-                    }
-                    _ => return None,
-                }
-            }
-            Some(Tree::Leaf {
-                x: (px, x),
-                y: Some((py, y)),
-                div: true,
+                div,
                 neg,
             })
         }

@@ -364,28 +364,37 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
 /// lanes the condition reads formed by two shuffles (normalize, and the examples of
 /// `examples/run/lanes.qspec`, which `cargo test --test examples` checks bit for bit); a sum
 /// of three terms and one is not one.
-#[test]
-fn an_unlikely_branch_takes_a_lane_form_for_its_likely_arm() {
-    let dir = scratch("guarded");
+/// The f32 code of `functions` of `examples/run/lanes.qspec` in `layout`, written into `dir`.
+fn lanes_example(dir: &Path, layout: &str, functions: &str) -> String {
     let spec = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/examples/run/lanes.qspec"
     );
+    emit(
+        dir,
+        &format!("lanes_example_{layout}.rs"),
+        &[
+            "--layout",
+            layout,
+            "--scalar",
+            "f32",
+            "--spec",
+            spec,
+            "--functions",
+            functions,
+        ],
+    )
+}
+
+#[test]
+fn an_unlikely_branch_takes_a_lane_form_for_its_likely_arm() {
+    let dir = scratch("guarded");
     for layout in ["sv", "vs"] {
-        let src = emit(
+        let src = lanes_example(
             &dir,
-            &format!("guarded_{layout}.rs"),
-            &[
-                "--layout",
-                layout,
-                "--scalar",
-                "f32",
-                "--spec",
-                spec,
-                "--functions",
-                "guarded_unit,guarded_scaled,guarded_uneven,guarded_conj,guarded_cross,\
-                 guarded_double,guarded_tenth,guarded_large,guarded_named",
-            ],
+            layout,
+            "guarded_unit,guarded_scaled,guarded_uneven,guarded_conj,guarded_cross,\
+             guarded_double,guarded_tenth,guarded_large,guarded_named",
         );
         for f in ["guarded_unit", "guarded_scaled", "guarded_conj"] {
             let body = function_body(&src, f);
@@ -1545,25 +1554,8 @@ pub fn guard_probe(a: Scalar) -> Scalar {
 #[test]
 fn three_vector_results_take_three_lanes_of_four() {
     let dir = scratch("three_lanes");
-    let spec = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/examples/run/lanes.qspec"
-    );
     for layout in ["sv", "vs"] {
-        let src = emit(
-            &dir,
-            &format!("three_{layout}.rs"),
-            &[
-                "--layout",
-                layout,
-                "--scalar",
-                "f32",
-                "--spec",
-                spec,
-                "--functions",
-                "turn,tilt,lifted,spun,crossed,named_vector",
-            ],
-        );
+        let src = lanes_example(&dir, layout, "turn,tilt,lifted,spun,crossed,named_vector");
         let turn = function_body(&src, "turn");
         // v + v and the shuffles of v, t and p: no scalar code before the vectors.
         assert_eq!(turn.matches("_mm_shuffle_ps").count(), 7, "{turn}");
