@@ -1555,7 +1555,11 @@ pub fn guard_probe(a: Scalar) -> Scalar {
 fn three_vector_results_take_three_lanes_of_four() {
     let dir = scratch("three_lanes");
     for layout in ["sv", "vs"] {
-        let src = lanes_example(&dir, layout, "turn,tilt,lifted,spun,crossed,named_vector");
+        let src = lanes_example(
+            &dir,
+            layout,
+            "turn,tilt,lifted,spun,crossed,named_vector,deep",
+        );
         let turn = function_body(&src, "turn");
         // v + v and the shuffles of v, t and p: no scalar code before the vectors.
         assert_eq!(turn.matches("_mm_shuffle_ps").count(), 7, "{turn}");
@@ -1593,5 +1597,9 @@ fn three_vector_results_take_three_lanes_of_four() {
         assert_eq!(crossed.matches("_mm_mul_ps").count(), 3, "{crossed}");
         let named = function_body(&src, "named_vector");
         assert!(!named.contains("_mm_"), "{named}");
+        // Three stages would do; two of lanes are taken, the deepest (v + v) is scalar code.
+        let deep = function_body(&src, "deep");
+        assert!(deep.contains("let computed: [f32; 4]"), "{deep}");
+        assert_eq!(deep.matches("_mm_sub_ps").count(), 3, "{deep}");
     }
 }

@@ -109,6 +109,10 @@ fn main() {
     // u = (2·2, 5·3, 4·4), p + u × p = (1, 2, 3) + (13, 4, -7).
     assert_eq!(crossed(a, p, 4.0), [14.0, 6.0, -4.0], "crossed ({LAYOUT})");
     assert_eq!(named_vector(a, p, 2.0), [4.0, 9.0, 16.0], "named_vector ({LAYOUT})");
+    // A quarter turn about z applied by hand: v = (0, 0, 1), a = (2v) × p = (-4, 2, 0),
+    // v × a = (-2, -4, 0), v × (v × a) = (4, -2, 0), p + that = (5, 0, 3).
+    let z = quat(0.0, 0.0, 0.0, 1.0);
+    assert_eq!(deep(z, p), [5.0, 0.0, 3.0], "deep ({LAYOUT})");
 
     // Bit for bit the scalar form's results, signed zeros, infinities and overflow included.
     let mut r = Rng(0x5EED);
@@ -148,7 +152,8 @@ fn main() {
             spun(a, p),
             scalar_only::spun(a, p)
         );
-        let triples: [(&str, [T; 3], [T; 3]); 5] = [
+        let triples: [(&str, [T; 3], [T; 3]); 6] = [
+            ("deep", deep(a, p), scalar_only::deep(a, p)),
             ("crossed", crossed(a, p, k), scalar_only::crossed(a, p, k)),
             ("named_vector", named_vector(a, p, k), scalar_only::named_vector(a, p, k)),
             ("turn", turn(a, p), scalar_only::turn(a, p)),
