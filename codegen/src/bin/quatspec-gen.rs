@@ -27,9 +27,9 @@ usage:
                    [--spec FILE] [--out FILE]
       writes one standalone Rust file (no dependency; `rustc --edition 2021 --crate-type lib`)
       with the requested functions (all public ones by default), each with its rustdoc; an f32
-      function whose four results are one tree of sums of products (`mul`), or whose likely
-      arm of an `unlikely` branch is one (`normalize`), also gets an SSE2 body for x86-64, the
-      same results bit for bit; --scalar-only leaves it out
+      function whose four results (or a 3-vector's three) are one tree of sums of products
+      (`mul`, `rotate`), or whose likely arm of an `unlikely` branch is one (`normalize`), also
+      gets an SSE2 body for x86-64, the same results bit for bit; --scalar-only leaves it out
 
   --spec FILE   a spec in the quatspec language (default: the project's core/spec/quaternions.qspec)
   --out FILE    where to write (default: standard output)
