@@ -1173,8 +1173,12 @@ fn rotation_matrix_axis<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
 /// difference, ≤ 2r|x|, times Δk): |Δq| ≤ √(0.75² + 3·2.5²) ΔR ≤ 4.4 ΔR. The input matrix is
 /// R̂ + η(R̂ - I) + rounding: ΔR ≤ 5u + 2|η|. The method's own rounding: r has relative error
 /// ≤ 7u (3 additions of entries of total ≤ 4, (1 ∓ R₃₃) ∓ (R₂₂ ∓ R₁₁), relative to r² ≥ 1,
-/// halved by the square root, plus the root's rounding), c = 0.5 r so ≤ 7u, the others k·(difference)
-/// ≤ 7u + 3u: over 4 components ≤ √(7² + 3·10²) u ≤ 19u. And q differs from q/|q| by |η|/2.
+/// halved by the square root, plus the root's rounding), c = 0.5 r so ≤ 7u, the others
+/// k·(difference). f32's k = h/r: ≤ 7u + 1u, times the difference (1u) with its rounding (1u),
+/// ≤ 10u. f64's k = (h/r²)·r (`over_root` in the spec): r² has relative error δ ≤ 12u, which
+/// h/r² takes as -δ and r as δ/2, so k ≤ 6u + 3u (the division, the root, the product) and
+/// k·(difference) ≤ 11u. Over 4 components ≤ √(7² + 3·11²) u ≤ 21u. And q differs from q/|q|
+/// by |η|/2.
 fn rotation_matrix_round_trip<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
     let out = A::from_rotation_matrix(A::to_rotation_matrix(q));
     let u = A::EPS / 2.0;
@@ -1184,7 +1188,7 @@ fn rotation_matrix_round_trip<A: Api>(&(q,): &(Q,)) -> Option<Compared> {
         // The documented sign is s >= 0.
         err = f64::INFINITY;
     }
-    let tol = 4.4 * (5.0 * u + 2.0 * e) + 0.5 * e + 19.0 * u;
+    let tol = 4.4 * (5.0 * u + 2.0 * e) + 0.5 * e + 21.0 * u;
     Some(Compared::new(err, tol, &out, &q))
 }
 
@@ -2956,7 +2960,7 @@ fn module_checks<A: Api>(opts: &Options, module_salt: u64) -> Vec<Check> {
             row: 9,
             name: "from_rotation_matrix",
             claim: "from_rotation_matrix(to_rotation_matrix(q)) = ±q with s >= 0, unit q; \
-                    tol 4.4(5u + 2|η|) + |η|/2 + 19u"
+                    tol 4.4(5u + 2|η|) + |η|/2 + 21u"
                 .into(),
             params: &["q"],
             hard,
