@@ -135,6 +135,76 @@ pub struct LaneOps {
     pub vec3_sets: usize,
 }
 
+impl LaneOps {
+    /// The sentence of a function's doc that tells what its SSE2 body does and costs: for a
+    /// guarded form (`guarded`: its likely arm) or not, whose results are a 3-vector (`vec3`)
+    /// or a quaternion.
+    pub fn doc(&self, guarded: bool, vec3: bool) -> String {
+        let set = if self.vec3_sets > 0 {
+            " A 3-vector operand is set into a vector with its z twice."
+        } else {
+            ""
+        };
+        if !guarded {
+            let (what, how, after, loads) = if vec3 {
+                (
+                    "the three components are computed at once with SSE2, in three lanes of four",
+                    "",
+                    ", the fourth lane's value unread",
+                    "loads",
+                )
+            } else {
+                (
+                    "the four components are computed at once with SSE2",
+                    ", by `xorps` or by a product by ±1",
+                    "",
+                    "loads from",
+                )
+            };
+            return format!(
+                "On x86-64 {what} ({} shuffles, {} products, {} sums and differences, {} sign \
+                 flips{how}){after}: the same products summed in the same order as the scalar \
+                 form used elsewhere, so the same results, bit for bit (`codegen/src/lanes.rs`).\
+                 {set} Its `unsafe` block is the {loads} and the store to `[f32; 4]` that SSE2 \
+                 intrinsics take.",
+                self.shuffles, self.products, self.sums, self.sign_flips
+            );
+        }
+        let n =
+            |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
+        let sums = match (self.lane_sums, self.lane_sums_read) {
+            (0, _) => String::new(),
+            (k, read) => format!(
+                ", {} in every lane (one shuffle to add each lane's partner, one to add the other \
+                 pair){}",
+                if k == 1 {
+                    "the sum of four terms".to_string()
+                } else {
+                    format!("{k} sums of four terms")
+                },
+                match read {
+                    0 => "",
+                    1 if k == 1 => ", which the condition reads from the first lane",
+                    _ => ", which the condition reads from the first lanes",
+                }
+            ),
+        };
+        format!(
+            "On x86-64 the likely arm computes the four components at once with SSE2 ({}, {}, {}, \
+             {}, {}, {}){sums}; the `unlikely` arm is the scalar code, out of line: the same \
+             operations in the same order as the scalar form used elsewhere, so the same results, \
+             bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the \
+             store to `[f32; 4]` that SSE2 intrinsics take.",
+            n(self.shuffles, "shuffle", "shuffles"),
+            n(self.products, "product", "products"),
+            n(self.sums, "sum or difference", "sums and differences"),
+            n(self.square_roots, "square root", "square roots"),
+            n(self.divisions, "division", "divisions"),
+            n(self.sign_flips, "sign flip", "sign flips"),
+        )
+    }
+}
+
 /// A function's results as one tree over four lanes (or three, lane 3 free).
 pub struct LaneForm {
     tree: Tree,
@@ -696,7 +766,8 @@ fn staged(r: Reading, values: [Option<Id>; 4], depth: usize) -> Option<(Tree, Ve
     // Whether the computed values are a lane form of their own, and with how many stages below
     // it, does not depend on their lanes. One that is a vector of computed values as they
     // stand makes no progress.
-    let below = (depth < STAGES)
+    // The first placement's stages are kept for its turn in the loop below.
+    let mut first = (depth < STAGES)
         .then(|| staged(r, placed(&perms[0]), depth + 1))
         .flatten()
         .filter(|(t, _)| {
@@ -708,14 +779,14 @@ fn staged(r: Reading, values: [Option<Id>; 4], depth: usize) -> Option<(Tree, Ve
                     ..
                 }
             )
-        })
-        .map(|(_, stages)| stages.len());
+        });
+    let below = first.as_ref().map(|(_, stages)| stages.len());
     tree.read_stage(below.unwrap_or(0) as u8);
     let mut best: Option<(usize, Vec<Stage>)> = None;
     for perm in &perms {
         let values: Vec<(Id, u16)> = nodes.iter().copied().zip(perm.iter().copied()).collect();
         let stages = match below {
-            Some(n) => match staged(r, placed(perm), depth + 1) {
+            Some(n) => match first.take().or_else(|| staged(r, placed(perm), depth + 1)) {
                 Some((inner, mut stages)) if stages.len() == n => {
                     stages.push(Stage {
                         values,

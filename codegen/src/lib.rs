@@ -247,67 +247,7 @@ fn function_from(
         None => scalar_body.stmts,
         Some((guarded, (sse2, lops))) => {
             doc.push(String::new());
-            doc.push(if guarded {
-                let n = |k: usize, one: &str, many: &str| {
-                    format!("{k} {}", if k == 1 { one } else { many })
-                };
-                let sums = match (lops.lane_sums, lops.lane_sums_read) {
-                    (0, _) => String::new(),
-                    (k, read) => format!(
-                        ", {} in every lane (one shuffle to add each lane's partner, one to add \
-                         the other pair){}",
-                        if k == 1 {
-                            "the sum of four terms".to_string()
-                        } else {
-                            format!("{k} sums of four terms")
-                        },
-                        match read {
-                            0 => "",
-                            1 if k == 1 => ", which the condition reads from the first lane",
-                            _ => ", which the condition reads from the first lanes",
-                        }
-                    ),
-                };
-                format!(
-                    "On x86-64 the likely arm computes the four components at once with SSE2 ({}, \
-                     {}, {}, {}, {}, {}){sums}; the `unlikely` arm is the scalar code, out of line: \
-                     the same operations in the same order as the scalar form used elsewhere, so \
-                     the same results, bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is \
-                     the loads from and the store to `[f32; 4]` that SSE2 intrinsics take.",
-                    n(lops.shuffles, "shuffle", "shuffles"),
-                    n(lops.products, "product", "products"),
-                    n(lops.sums, "sum or difference", "sums and differences"),
-                    n(lops.square_roots, "square root", "square roots"),
-                    n(lops.divisions, "division", "divisions"),
-                    n(lops.sign_flips, "sign flip", "sign flips"),
-                )
-            } else {
-                let set = if lops.vec3_sets > 0 {
-                    " A 3-vector operand is set into a vector with its z twice."
-                } else {
-                    ""
-                };
-                if e.ret == Type::Vec3 {
-                    format!(
-                        "On x86-64 the three components are computed at once with SSE2, in three \
-                         lanes of four ({} shuffles, {} products, {} sums and differences, {} \
-                         sign flips), the fourth lane's value unread: the same products summed in \
-                         the same order as the scalar form used elsewhere, so the same results, \
-                         bit for bit (`codegen/src/lanes.rs`).{set} Its `unsafe` block is the \
-                         loads and the store to `[f32; 4]` that SSE2 intrinsics take.",
-                        lops.shuffles, lops.products, lops.sums, lops.sign_flips
-                    )
-                } else {
-                    format!(
-                        "On x86-64 the four components are computed at once with SSE2 ({} shuffles, {} \
-                         products, {} sums and differences, {} sign flips, by `xorps` or by a product by ±1): \
-                         the same products summed in the same order as the scalar form used elsewhere, \
-                         so the same results, bit for bit (`codegen/src/lanes.rs`).{set} Its `unsafe` block is the loads from and the store \
-                         to `[f32; 4]` that SSE2 intrinsics take.",
-                        lops.shuffles, lops.products, lops.sums, lops.sign_flips
-                    )
-                }
-            });
+            doc.push(lops.doc(guarded, e.ret == Type::Vec3));
             // Only the SSE2 form is parsed from tokens; the scalar form is syn's tree already.
             let sse2 = quote! {
                 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
