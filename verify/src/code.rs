@@ -572,9 +572,10 @@ fn right_matrix_product<A: Api>(&(a, b): &(Q, Q)) -> Option<Compared> {
 /// |rotate(q, p)| = |p| for unit q.
 ///
 /// The code computes t = 2(v × p) as (v + v) × p (each component 2 products of a doubled
-/// component and a subtraction: error ≤ γ(2)·2|v||p|) and p + s t + v × t: per component 4 terms of total size
-/// ≤ |p| + 2|s||v||p| + 2|v|²|p| ≤ 4|p|, each with ≤ 3 roundings (≤ 4γ(3)|p|), plus t's error
-/// carried by |s| + 2|v| (≤ 5γ(2)|p|). Over 3 components: √3 (4γ(3) + 5γ(2)) |p|.
+/// component and a subtraction: error ≤ γ(2)·2|v||p|) and p + s t + v × t: per component 4
+/// terms of total size ≤ |p| + 2|s||v||p| + 2|v|²|p| ≤ 4|p|, each with ≤ 3 roundings
+/// (≤ 4γ(3)|p|), plus t's error carried by |s| + 2|v| (≤ 5γ(2)|p|). Over 3 components:
+/// √3 (4γ(3) + 5γ(2)) |p|.
 /// For a non-unit q the formula is q p q* + (1 - |q|²) p, whose norm is within 2|η||p| of |p|.
 fn rotate_norm<A: Api>(&(q, p): &(Q, V)) -> Option<Compared> {
     let out = A::rotate(q, p);
