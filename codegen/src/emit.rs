@@ -23,7 +23,7 @@ use quatspec_core::hash::{FastMap, FastSet};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{CmpOp, Func, Param, Type, TypeConst};
 use quatspec_core::rational::Rational;
-use quatspec_core::sema::component_names;
+use quatspec_core::check::names::component_names;
 
 use crate::ast;
 use crate::Scalar;

@@ -5,7 +5,7 @@
 //! large: the emitter's alone take some 17 KB a level. A spawned thread's default 2 MiB held
 //! about 110 levels, the main thread's 8 MiB about 470. The pipeline runs on threads with
 //! [`STACK`] instead, and the spec's check rejects deeper nesting than it has room for
-//! ([`crate::sema::MAX_NESTING`], [`crate::sema::MAX_DEPTH`]) with an error at its place.
+//! ([`crate::check::limits::MAX_NESTING`], [`crate::check::limits::MAX_DEPTH`]) with an error at its place.
 
 /// The stack of the threads the pipeline runs on: reserved, not used; the pages a run
 /// touches are.

@@ -1,0 +1,313 @@
+//! Signatures: an entry's name, parameters, return type and attributes, checked before any
+//! body is, so that bodies can call entries defined after them.
+
+use syn::punctuated::Punctuated;
+use syn::spanned::Spanned;
+
+use crate::check::names::{
+    component_names, ident_name, is_reserved_entry_name, is_reserved_param_name, parse_type,
+};
+use crate::error::{Pos, SpecError};
+use crate::model::{EntryKind, Param, Type};
+use crate::parse::{err_at, syn_error};
+
+type Result<T> = std::result::Result<T, SpecError>;
+
+/// An entry's signature and attributes, before its body is checked.
+pub(crate) struct Sig {
+    pub name: String,
+    pub pos: Pos,
+    pub row: Option<u32>,
+    pub doc: Vec<String>,
+    pub kind: EntryKind,
+    pub unit: Vec<usize>,
+    pub claims: Vec<syn::Expr>,
+    pub checked: Option<(String, Pos, syn::Expr)>,
+    pub params: Vec<Param>,
+    pub ret: Type,
+}
+
+/// The signature and attributes of entry `f`.
+pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
+    let s = &f.sig;
+    let name = ident_name(file, &s.ident)?;
+    let pos = Pos::of(s.ident.span());
+    if is_reserved_entry_name(&name) {
+        return Err(SpecError::new(
+            file,
+            pos,
+            format!("`{name}` is reserved for generated items: choose another entry name"),
+        ));
+    }
+    if s.constness.is_some() || s.asyncness.is_some() || s.unsafety.is_some() || s.abi.is_some() {
+        return Err(err_at(
+            file,
+            s.fn_token.span,
+            "an entry is a plain `fn`: no const, async, unsafe or extern",
+        ));
+    }
+    if !s.generics.params.is_empty() || s.generics.where_clause.is_some() {
+        return Err(err_at(
+            file,
+            s.generics.span(),
+            "entries take no generic parameters",
+        ));
+    }
+    if let Some(v) = &s.variadic {
+        return Err(err_at(
+            file,
+            v.span(),
+            "entries take no variadic parameters",
+        ));
+    }
+    let public = match &f.vis {
+        syn::Visibility::Public(_) => true,
+        syn::Visibility::Inherited => false,
+        other => {
+            return Err(err_at(
+                file,
+                other.span(),
+                "an entry is either `pub fn` or `fn`",
+            ))
+        }
+    };
+
+    let mut params: Vec<Param> = Vec::new();
+    for arg in &s.inputs {
+        let syn::FnArg::Typed(pt) = arg else {
+            return Err(err_at(file, arg.span(), "entries take no `self`"));
+        };
+        if let Some(attr) = pt.attrs.first() {
+            return Err(err_at(file, attr.span(), "parameters take no attributes"));
+        }
+        let syn::Pat::Ident(pi) = &*pt.pat else {
+            return Err(err_at(
+                file,
+                pt.pat.span(),
+                "a parameter is a plain name: `name: Type`",
+            ));
+        };
+        if pi.by_ref.is_some() || pi.mutability.is_some() || pi.subpat.is_some() {
+            return Err(err_at(
+                file,
+                pi.span(),
+                "a parameter is a plain name: `name: Type`",
+            ));
+        }
+        let pname = ident_name(file, &pi.ident)?;
+        let ppos = Pos::of(pi.ident.span());
+        if is_reserved_param_name(&pname) {
+            return Err(SpecError::new(
+                file,
+                ppos,
+                format!("parameter name `{pname}` is reserved for generated code"),
+            ));
+        }
+        if params.iter().any(|p| p.name == pname) {
+            return Err(SpecError::new(
+                file,
+                ppos,
+                format!("duplicate parameter `{pname}`"),
+            ));
+        }
+        let ty = parse_type(file, &pt.ty)?;
+        params.push(Param {
+            name: pname,
+            ty,
+            pos: ppos,
+        });
+    }
+    // Parameter components become variables of generated code: they must not collide.
+    for p in &params {
+        for q in &params {
+            if p.name != q.name && component_names(&q.name, q.ty).contains(&p.name) {
+                return Err(SpecError::new(
+                    file,
+                    p.pos,
+                    format!(
+                        "parameter `{}` collides with a component of parameter `{}` in generated code",
+                        p.name, q.name
+                    ),
+                ));
+            }
+        }
+    }
+    let ret = match &s.output {
+        syn::ReturnType::Type(_, t) => parse_type(file, t)?,
+        syn::ReturnType::Default => {
+            return Err(SpecError::new(
+                file,
+                Pos::end_of(s.paren_token.span.close()),
+                "expected a return type `-> Type`",
+            ))
+        }
+    };
+
+    let mut row = None;
+    let mut doc = Vec::new();
+    let mut literal = false;
+    let mut unit = Vec::new();
+    let mut claims = Vec::new();
+    let mut checked = None;
+    for attr in &f.attrs {
+        let path = attr.path();
+        let aname = path.get_ident().map(|i| i.to_string()).unwrap_or_default();
+        match aname.as_str() {
+            "doc" => {
+                if let syn::Meta::NameValue(nv) = &attr.meta {
+                    if let syn::Expr::Lit(syn::ExprLit { lit: syn::Lit::Str(s), .. }) = &nv.value {
+                        let text = s.value();
+                        doc.push(text.strip_prefix(' ').unwrap_or(&text).trim_end().to_string());
+                        continue;
+                    }
+                }
+                return Err(err_at(file, attr.span(), "expected a `///` doc comment"));
+            }
+            "row" => {
+                let lit: syn::LitInt = attr
+                    .parse_args()
+                    .map_err(|e| syn_error(file, Pos::of(attr.span()), &e))?;
+                let n: u32 = lit.base10_parse().unwrap_or(0);
+                if !(1..=14).contains(&n) {
+                    return Err(err_at(file, lit.span(), "a table row is a number from 1 to 14"));
+                }
+                if row.replace(n).is_some() {
+                    return Err(err_at(file, attr.span(), "duplicate `#[row]` attribute"));
+                }
+            }
+            "literal" => {
+                if !matches!(attr.meta, syn::Meta::Path(_)) {
+                    return Err(err_at(file, attr.span(), "`#[literal]` takes no arguments"));
+                }
+                literal = true;
+            }
+            "unit" => {
+                let names = attr
+                    .parse_args_with(Punctuated::<syn::Ident, syn::Token![,]>::parse_terminated)
+                    .map_err(|e| syn_error(file, Pos::of(attr.span()), &e))?;
+                for n in names {
+                    let Some(i) = params.iter().position(|p| n == p.name) else {
+                        return Err(err_at(file, n.span(), format!("`#[unit]` names `{n}`, which is not a parameter")));
+                    };
+                    if !matches!(params[i].ty, Type::Quat | Type::Vec3) {
+                        return Err(err_at(file, n.span(), "`#[unit]` applies to Quat and Vec3 parameters"));
+                    }
+                    unit.push(i);
+                }
+            }
+            "equals" => {
+                let e: syn::Expr = attr
+                    .parse_args()
+                    .map_err(|e| syn_error(file, Pos::of(attr.span()), &e))?;
+                claims.push(e);
+            }
+            "checked" => {
+                let (id, guard) = attr
+                    .parse_args_with(|input: syn::parse::ParseStream| {
+                        let id: syn::Ident = input.parse()?;
+                        input.parse::<syn::Token![,]>()?;
+                        let guard: syn::Expr = input.parse()?;
+                        Ok((id, guard))
+                    })
+                    .map_err(|e| syn_error(file, Pos::of(attr.span()), &e))?;
+                let cname = ident_name(file, &id)?;
+                if is_reserved_entry_name(&cname) {
+                    return Err(err_at(file, id.span(), format!("`{cname}` is reserved for generated items")));
+                }
+                if checked.replace((cname, Pos::of(id.span()), guard)).is_some() {
+                    return Err(err_at(file, attr.span(), "duplicate `#[checked]` attribute"));
+                }
+            }
+            _ => {
+                return Err(err_at(
+                    file,
+                    attr.span(),
+                    format!(
+                        "unknown attribute `{}`: expected `#[row(N)]`, `#[literal]`, `#[unit(..)]`, `#[equals(..)]` or `#[checked(name, guard)]`",
+                        quote::ToTokens::to_token_stream(path).to_string().replace(' ', "")
+                    ),
+                ))
+            }
+        }
+    }
+    let kind = if public {
+        if literal {
+            return Err(SpecError::new(
+                file,
+                pos,
+                "a `#[literal]` entry is the table's form as written and cannot be `pub`",
+            ));
+        }
+        EntryKind::Public
+    } else if literal {
+        EntryKind::Literal
+    } else if !claims.is_empty() {
+        EntryKind::Claim
+    } else {
+        EntryKind::Helper
+    };
+    if checked.is_some() && kind != EntryKind::Public {
+        return Err(SpecError::new(
+            file,
+            pos,
+            "`#[checked]` applies to `pub` entries only",
+        ));
+    }
+    // The checked variant calls the entry by name, which a parameter of that name would hide.
+    if let Some((cname, _, _)) = &checked {
+        if let Some(p) = params
+            .iter()
+            .find(|p| component_names(&p.name, p.ty).contains(&name))
+        {
+            let what = if p.name == name {
+                format!("parameter `{name}`")
+            } else {
+                format!("`{name}`, a component of parameter `{}`,", p.name)
+            };
+            return Err(SpecError::new(
+                file,
+                p.pos,
+                format!(
+                    "{what} hides the entry `{name}` from its checked variant `{cname}` in generated code: rename one of them"
+                ),
+            ));
+        }
+    }
+    if matches!(kind, EntryKind::Public | EntryKind::Literal) {
+        if row.is_none() {
+            return Err(SpecError::new(
+                file,
+                pos,
+                format!("entry `{name}` needs a table row: `#[row(N)]`"),
+            ));
+        }
+        for p in &params {
+            if !p.ty.is_storable() || p.ty == Type::Bool {
+                return Err(SpecError::new(
+                    file,
+                    p.pos,
+                    format!("a generated function cannot take a {}", p.ty.name()),
+                ));
+            }
+        }
+        if !ret.is_storable() || ret == Type::Bool {
+            return Err(SpecError::new(
+                file,
+                pos,
+                format!("a generated function cannot return a {}", ret.name()),
+            ));
+        }
+    }
+    Ok(Sig {
+        name,
+        pos,
+        row,
+        doc,
+        kind,
+        unit,
+        claims,
+        checked,
+        params,
+        ret,
+    })
+}
