@@ -1140,7 +1140,7 @@ impl Doc<'_> {
         let mut seen = vec![false; spec.entries.len()];
         e.kind == EntryKind::Literal
             || walk(spec, &e.body, &mut seen)
-            || e.claims.iter().any(|c| walk(spec, c, &mut seen))
+            || e.claims.iter().any(|c| walk(spec, &c.expr, &mut seen))
     }
 
     fn audit_row(&mut self, a: &Audit, row: u32) {

@@ -18,12 +18,12 @@ use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 use syn::{BinOp, Expr, Pat, UnOp};
 
+use quatspec_core::check::names::component_names;
 use quatspec_core::graph::{Graph, Id, Node};
 use quatspec_core::hash::{FastMap, FastSet};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{CmpOp, Func, Param, Type, TypeConst};
 use quatspec_core::rational::Rational;
-use quatspec_core::check::names::component_names;
 
 use crate::ast;
 use crate::Scalar;

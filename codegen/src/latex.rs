@@ -844,7 +844,7 @@ pub fn claims(spec: &Spec, idx: usize, layout: Layout) -> Vec<Vec<String>> {
     spec.entries[idx]
         .claims
         .iter()
-        .map(|c| r.claim(c))
+        .map(|c| r.claim(&c.expr))
         .collect()
 }
 

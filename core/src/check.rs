@@ -1,5 +1,6 @@
 //! The check: from syn's entries to the typed model. Signatures first, then bodies, claims and
-//! guards, then the limits of the whole spec.
+//! guards, then the limits of the whole spec, then the facts the model records once for the
+//! stages after it (row titles, which entries and claims are the table's).
 
 pub mod limits;
 pub mod names;
@@ -7,7 +8,7 @@ mod signature;
 mod typecheck;
 
 use crate::error::{Pos, SpecError};
-use crate::model::{Checked, Entry, Spec, Type};
+use crate::model::{Checked, Claim, Entry, EntryKind, Spec, TExpr, TKind, Type};
 use crate::parse::{formula_text, source_text};
 use signature::{signature, Sig};
 use typecheck::Checker;
@@ -28,6 +29,7 @@ pub fn check(file: &str, source: &str, items: &[syn::ItemFn]) -> Result<Spec> {
     limits::check_cycles(file, &entries, &calls)?;
     limits::check_expansion_size(file, &entries, &calls)?;
     limits::check_inlined_depth(file, &entries, &calls)?;
+    of_table(&mut entries);
     Ok(Spec {
         file: file.to_string(),
         source: source.to_string(),
@@ -129,17 +131,23 @@ fn entry(
                 ),
             ));
         }
-        claims.push(t);
+        claims.push(Claim {
+            expr: t,
+            text: source_text(c),
+            of_table: false,
+        });
     }
     let entry = Entry {
         name: sig.name.clone(),
         pos: sig.pos,
         row: sig.row,
+        row_title: sig.row.and_then(crate::table::row_title),
         doc: sig.doc.clone(),
         kind: sig.kind,
         unit: sig.unit.clone(),
         claims,
         checked,
+        of_table: false,
         params: sig.params.clone(),
         ret: sig.ret,
         locals: ck.locals,
@@ -147,4 +155,43 @@ fn entry(
         formula: formula_text(lines, &f.block),
     };
     Ok((entry, calls))
+}
+
+/// Marks the entries and claims that depend on a literal form of the table.
+fn of_table(entries: &mut [Entry]) {
+    // Memoized over the call graph, which has no cycle: 0 unknown, 1 no, 2 yes.
+    fn entry(i: usize, entries: &[Entry], memo: &mut [u8]) -> bool {
+        if memo[i] == 0 {
+            let e = &entries[i];
+            let yes = e.kind == EntryKind::Literal || expr(&e.body, entries, memo);
+            memo[i] = if yes { 2 } else { 1 };
+        }
+        memo[i] == 2
+    }
+    fn expr(x: &TExpr, entries: &[Entry], memo: &mut [u8]) -> bool {
+        if let TKind::Call(j, _) = &x.kind {
+            if entry(*j, entries, memo) {
+                return true;
+            }
+        }
+        x.children().into_iter().any(|c| expr(c, entries, memo))
+    }
+    let mut memo = vec![0u8; entries.len()];
+    let marks: Vec<(bool, Vec<bool>)> = (0..entries.len())
+        .map(|i| {
+            let own = entry(i, entries, &mut memo);
+            let claims = entries[i]
+                .claims
+                .iter()
+                .map(|c| own || expr(&c.expr, entries, &mut memo))
+                .collect();
+            (own, claims)
+        })
+        .collect();
+    for (e, (own, claims)) in entries.iter_mut().zip(marks) {
+        e.of_table = own;
+        for (c, t) in e.claims.iter_mut().zip(claims) {
+            c.of_table = t;
+        }
+    }
 }

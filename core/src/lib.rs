@@ -16,6 +16,7 @@ pub mod parse;
 pub mod rational;
 pub mod sha256;
 pub mod stack;
+pub mod table;
 
 pub use error::{Pos, SpecError};
 pub use layout::Layout;

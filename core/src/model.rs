@@ -1,4 +1,5 @@
-//! The typed model of a spec: entries with checked, resolved expressions.
+//! The typed model of a spec: entries with checked, resolved expressions, and the facts about
+//! them that later stages read (row titles, which claims are the table's).
 //!
 //! A quaternion value is always `(s, v)` here, scalar first; the storage layout enters only
 //! when an entry is expanded (see [`crate::layout`]).
@@ -108,21 +109,36 @@ pub struct Checked {
     pub text: String,
 }
 
+/// A claim of an entry (`#[equals(..)]`): an expression over its parameters that it equals.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Claim {
+    pub expr: TExpr,
+    /// The claim as written in the spec (one line, spaces folded).
+    pub text: String,
+    /// The claim or its entry depends on a literal form of the table: a statement of the
+    /// table, whose failure is a finding. Otherwise it is a promise of the generated code.
+    pub of_table: bool,
+}
+
 /// One entry of the spec: a function of the table, a literal form, a claim or a helper.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     pub name: String,
     pub pos: Pos,
-    /// The table row (1 to 14) the entry comes from; helpers may have none.
+    /// The table row the entry comes from ([`crate::table`]); helpers may have none.
     pub row: Option<u32>,
+    /// The title of that row.
+    pub row_title: Option<&'static str>,
     /// The entry's `///` lines.
     pub doc: Vec<String>,
     pub kind: EntryKind,
     /// Parameters the formula assumes to be of unit norm (`#[unit(q)]`).
     pub unit: Vec<usize>,
     /// Expressions the table says this entry equals (`#[equals(..)]`), over the parameters.
-    pub claims: Vec<TExpr>,
+    pub claims: Vec<Claim>,
     pub checked: Option<Checked>,
+    /// The entry is a literal form of the table or calls one, directly or through others.
+    pub of_table: bool,
     pub params: Vec<Param>,
     pub ret: Type,
     pub locals: Vec<Local>,

@@ -383,7 +383,7 @@ pub fn audit(spec: &Spec, opts: &Options) -> Vec<Check> {
     let mut out = layout_proofs(spec);
     for (idx, e) in spec.entries.iter().enumerate() {
         // Claims: the entry equals each `#[equals(..)]` expression.
-        for claim in &e.claims {
+        for claim in e.claims.iter().map(|c| &c.expr) {
             let table = e.kind == EntryKind::Literal
                 || depends_on_literal(spec, &e.body, &mut vec![idx])
                 || depends_on_literal(spec, claim, &mut vec![idx]);
