@@ -1,6 +1,6 @@
 //! The check: from syn's entries to the typed model. Signatures first, then bodies, claims and
 //! guards, then the limits of the whole spec, then the facts the model records once for the
-//! stages after it (row titles, which entries and claims are the table's).
+//! stages after it (implementations, row titles, which entries and claims are the table's).
 
 pub mod limits;
 pub mod names;
@@ -26,10 +26,27 @@ pub fn check(file: &str, source: &str, items: &[syn::ItemFn]) -> Result<Spec> {
         entries.push(entry);
         calls.push(entry_calls);
     }
-    limits::check_cycles(file, &entries, &calls)?;
-    limits::check_expansion_size(file, &entries, &calls)?;
-    limits::check_inlined_depth(file, &entries, &calls)?;
-    of_table(&mut entries);
+    implementations(file, &sigs, &mut entries)?;
+    // A call of an entry expands its implementation: the cycles are those of the calls and of
+    // each definition with its implementation; sizes and depths are those of what is inlined.
+    let effective: Vec<usize> = (0..entries.len())
+        .map(|i| entries[i].implementation.unwrap_or(i))
+        .collect();
+    let mut with_implementations = calls.clone();
+    for (i, e) in entries.iter().enumerate() {
+        if let Some(d) = e.implements {
+            let pos = sigs[i].implements.as_ref().map_or(e.pos, |(_, p)| *p);
+            with_implementations[d].push((i, pos));
+        }
+    }
+    limits::check_cycles(file, &entries, &with_implementations)?;
+    let inlined: Vec<Vec<(usize, Pos)>> = calls
+        .iter()
+        .map(|c| c.iter().map(|&(j, pos)| (effective[j], pos)).collect())
+        .collect();
+    limits::check_expansion_size(file, &entries, &inlined)?;
+    limits::check_inlined_depth(file, &entries, &inlined, &effective)?;
+    of_table(&mut entries, &effective);
     Ok(Spec {
         file: file.to_string(),
         source: source.to_string(),
@@ -147,6 +164,8 @@ fn entry(
         unit: sig.unit.clone(),
         claims,
         checked,
+        implements: None,
+        implementation: None,
         of_table: false,
         params: sig.params.clone(),
         ret: sig.ret,
@@ -157,33 +176,98 @@ fn entry(
     Ok((entry, calls))
 }
 
-/// Marks the entries and claims that depend on a literal form of the table.
-fn of_table(entries: &mut [Entry]) {
+/// Ties each implementation to the public entry it implements, which must have its signature
+/// and no other implementation; the implementation takes the definition's row and unit
+/// parameters.
+fn implementations(file: &str, sigs: &[Sig], entries: &mut [Entry]) -> Result<()> {
+    for (i, sig) in sigs.iter().enumerate() {
+        let Some((target, pos)) = &sig.implements else {
+            continue;
+        };
+        let err = |msg: String| Err(SpecError::new(file, *pos, msg));
+        let Some(d) = entries.iter().position(|e| e.name == *target) else {
+            return err(format!(
+                "`{}` implements `{target}`, which is not an entry",
+                sig.name
+            ));
+        };
+        let (def, imp) = (&entries[d], &entries[i]);
+        if def.kind != EntryKind::Public {
+            return err(format!(
+                "`{}` implements `{target}`, which is not a `pub fn`: only public functions \
+                 have implementations",
+                sig.name
+            ));
+        }
+        if let Some(other) = def.implementation {
+            return err(format!(
+                "`{target}` already has an implementation, `{}`",
+                entries[other].name
+            ));
+        }
+        let same_params = def.params.len() == imp.params.len()
+            && def
+                .params
+                .iter()
+                .zip(&imp.params)
+                .all(|(a, b)| a.name == b.name && a.ty == b.ty);
+        if !same_params || def.ret != imp.ret {
+            let show = |e: &Entry| {
+                let ps: Vec<String> = e
+                    .params
+                    .iter()
+                    .map(|p| format!("{}: {}", p.name, p.ty.name()))
+                    .collect();
+                format!("({}) -> {}", ps.join(", "), e.ret.name())
+            };
+            return err(format!(
+                "`{}` {} must take the parameters and return the type of `{target}` {}",
+                sig.name,
+                show(imp),
+                show(def)
+            ));
+        }
+        let (row, row_title, unit) = (def.row, def.row_title, def.unit.clone());
+        entries[d].implementation = Some(i);
+        let imp = &mut entries[i];
+        imp.implements = Some(d);
+        imp.row = row;
+        imp.row_title = row_title;
+        imp.unit = unit;
+    }
+    Ok(())
+}
+
+/// Marks the entries and claims that depend on a literal form of the table. A call depends on
+/// what it expands: the callee's implementation where it has one (`effective`).
+fn of_table(entries: &mut [Entry], effective: &[usize]) {
     // Memoized over the call graph, which has no cycle: 0 unknown, 1 no, 2 yes.
-    fn entry(i: usize, entries: &[Entry], memo: &mut [u8]) -> bool {
+    fn entry(i: usize, entries: &[Entry], effective: &[usize], memo: &mut [u8]) -> bool {
         if memo[i] == 0 {
             let e = &entries[i];
-            let yes = e.kind == EntryKind::Literal || expr(&e.body, entries, memo);
+            let yes = e.kind == EntryKind::Literal || expr(&e.body, entries, effective, memo);
             memo[i] = if yes { 2 } else { 1 };
         }
         memo[i] == 2
     }
-    fn expr(x: &TExpr, entries: &[Entry], memo: &mut [u8]) -> bool {
+    fn expr(x: &TExpr, entries: &[Entry], effective: &[usize], memo: &mut [u8]) -> bool {
         if let TKind::Call(j, _) = &x.kind {
-            if entry(*j, entries, memo) {
+            if entry(effective[*j], entries, effective, memo) {
                 return true;
             }
         }
-        x.children().into_iter().any(|c| expr(c, entries, memo))
+        x.children()
+            .into_iter()
+            .any(|c| expr(c, entries, effective, memo))
     }
     let mut memo = vec![0u8; entries.len()];
     let marks: Vec<(bool, Vec<bool>)> = (0..entries.len())
         .map(|i| {
-            let own = entry(i, entries, &mut memo);
+            let own = entry(i, entries, effective, &mut memo);
             let claims = entries[i]
                 .claims
                 .iter()
-                .map(|c| own || expr(&c.expr, entries, &mut memo))
+                .map(|c| own || expr(&c.expr, entries, effective, &mut memo))
                 .collect();
             (own, claims)
         })

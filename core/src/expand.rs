@@ -117,10 +117,16 @@ pub fn store(layout: Layout, v: &Value) -> Vec<Id> {
     }
 }
 
-/// Expands entry `idx` of `spec` for `layout`.
+/// Expands the generated function of entry `idx` of `spec` for `layout`: the body of its
+/// implementation where it has one ([`Spec::effective`]), else its own.
 pub fn expand_entry(spec: &Spec, idx: usize, layout: Layout) -> Expanded {
-    let e = &spec.entries[idx];
-    expand_with(spec, idx, layout, &e.body)
+    expand_body(spec, spec.effective(idx), layout)
+}
+
+/// Expands entry `idx`'s own body for `layout`: for a public entry with an implementation, its
+/// definition.
+pub fn expand_body(spec: &Spec, idx: usize, layout: Layout) -> Expanded {
+    expand_with(spec, idx, layout, &spec.entries[idx].body)
 }
 
 /// Expands an expression in the parameter scope of entry `idx` (its body, a claim or a guard).
@@ -167,12 +173,6 @@ pub fn expand_many(
         outs.push(store(layout, &v));
     }
     (g, outs)
-}
-
-/// Expands a call of entry `idx` on given argument values into an existing graph.
-pub fn expand_call(spec: &Spec, g: &mut Graph, idx: usize, args: Vec<Value>) -> Value {
-    let mut x = Expander { spec, g };
-    x.eval_in(idx, args, &spec.entries[idx].body)
 }
 
 struct Expander<'a> {
@@ -302,8 +302,9 @@ impl Expander<'_> {
             }
             TKind::Call(idx, args) => {
                 let vals: Vec<Value> = args.iter().map(|a| self.eval(env, a)).collect();
-                let body = &self.spec.entries[*idx].body;
-                self.eval_in(*idx, vals, body)
+                let callee = self.spec.effective(*idx);
+                let body = &self.spec.entries[callee].body;
+                self.eval_in(callee, vals, body)
             }
             TKind::Field(x, f) => {
                 let v = self.eval(env, x);

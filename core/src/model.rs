@@ -1,5 +1,5 @@
 //! The typed model of a spec: entries with checked, resolved expressions, and the facts about
-//! them that later stages read (row titles, which claims are the table's).
+//! them that later stages read (row titles, implementations, which claims are the table's).
 //!
 //! A quaternion value is always `(s, v)` here, scalar first; the storage layout enters only
 //! when an entry is expanded (see [`crate::layout`]).
@@ -81,6 +81,9 @@ pub enum EntryKind {
     Claim,
     /// `fn`: a helper that other entries call; inlined, not emitted.
     Helper,
+    /// `#[implements(f)] fn`: the form the generated `f` computes, chosen for speed or accuracy;
+    /// `f`'s own body is its definition, which the audit proves or tests it equal to.
+    Implementation,
 }
 
 /// A parameter of an entry.
@@ -120,23 +123,31 @@ pub struct Claim {
     pub of_table: bool,
 }
 
-/// One entry of the spec: a function of the table, a literal form, a claim or a helper.
+/// One entry of the spec: a function of the table, a literal form, a claim, a helper or an
+/// implementation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     pub name: String,
     pub pos: Pos,
-    /// The table row the entry comes from ([`crate::table`]); helpers may have none.
+    /// The table row the entry comes from ([`crate::table`]); an implementation takes its
+    /// definition's. Entries of a spec of one's own may have none.
     pub row: Option<u32>,
     /// The title of that row.
     pub row_title: Option<&'static str>,
     /// The entry's `///` lines.
     pub doc: Vec<String>,
     pub kind: EntryKind,
-    /// Parameters the formula assumes to be of unit norm (`#[unit(q)]`).
+    /// Parameters the formula assumes to be of unit norm (`#[unit(q)]`); an implementation
+    /// takes its definition's.
     pub unit: Vec<usize>,
     /// Expressions the table says this entry equals (`#[equals(..)]`), over the parameters.
     pub claims: Vec<Claim>,
     pub checked: Option<Checked>,
+    /// Of an implementation: the public entry whose definition it implements.
+    pub implements: Option<usize>,
+    /// Of a public entry that has an implementation: that entry, whose body the generated
+    /// function computes and every call of this entry expands.
+    pub implementation: Option<usize>,
     /// The entry is a literal form of the table or calls one, directly or through others.
     pub of_table: bool,
     pub params: Vec<Param>,
@@ -163,6 +174,12 @@ impl Spec {
 
     pub fn index_of(&self, name: &str) -> Option<usize> {
         self.entries.iter().position(|e| e.name == name)
+    }
+
+    /// The entry whose body the generated function of entry `idx` computes, and which a call of
+    /// `idx` expands: its implementation if it has one, else itself.
+    pub fn effective(&self, idx: usize) -> usize {
+        self.entries[idx].implementation.unwrap_or(idx)
     }
 }
 

@@ -1,7 +1,8 @@
 //! The facts the check records in the model: row titles, which entries and claims are the
-//! table's, and claim texts.
+//! table's, claim texts, and the ties between definitions and implementations.
 
-use quatspec_core::{parse_spec, project_spec, EntryKind, Spec};
+use quatspec_core::expand::{expand_body, expand_entry};
+use quatspec_core::{parse_spec, project_spec, EntryKind, Layout, Spec};
 
 fn spec(source: &str) -> Spec {
     parse_spec("test.qspec", source).unwrap_or_else(|e| panic!("{e}"))
@@ -48,6 +49,32 @@ fn a_claim_is_the_tables_where_it_or_its_entry_reaches_a_literal_form() {
     );
     assert_eq!(claim("by_literal").text, "half_as_written(x)");
     assert_eq!(claim("promise").text, "x + x");
+}
+
+#[test]
+fn an_implementation_is_what_the_function_and_its_callers_expand() {
+    let s = spec(
+        "#[row(4)] #[unit(v)] pub fn f(v: Vec3) -> Scalar { dot(v, v) }
+         #[implements(f)] fn f_fast(v: Vec3) -> Scalar { v.x * v.x + (v.y * v.y + v.z * v.z) }
+         pub fn g(v: Vec3) -> Scalar { f(v) + 1 }",
+    );
+    let (f, imp, g) = (s.index_of("f"), s.index_of("f_fast"), s.index_of("g"));
+    let (f, imp, g) = (f.unwrap(), imp.unwrap(), g.unwrap());
+    assert_eq!(s.entries[f].implementation, Some(imp));
+    assert_eq!(s.entries[imp].implements, Some(f));
+    assert_eq!(s.entries[imp].kind, EntryKind::Implementation);
+    assert_eq!(s.entries[imp].row, Some(4), "the row is the definition's");
+    assert_eq!(s.entries[imp].unit, vec![0], "so are the unit parameters");
+    assert_eq!((s.effective(f), s.effective(g)), (imp, g));
+    // The generated f and the body of f_fast are one graph; f's own body is another.
+    let shape = |x: &quatspec_core::expand::Expanded| format!("{:?}", x.graph.nodes());
+    let generated = expand_entry(&s, f, Layout::Sv);
+    assert_eq!(shape(&generated), shape(&expand_body(&s, imp, Layout::Sv)));
+    assert_ne!(shape(&generated), shape(&expand_body(&s, f, Layout::Sv)));
+    // g calls f, which expands the implementation: its sum is paired as f_fast pairs it.
+    let called = expand_entry(&s, g, Layout::Sv);
+    let direct = spec("pub fn g(v: Vec3) -> Scalar { v.x * v.x + (v.y * v.y + v.z * v.z) + 1 }");
+    assert_eq!(shape(&called), shape(&expand_entry(&direct, 0, Layout::Sv)));
 }
 
 #[test]

@@ -195,12 +195,17 @@ pub const MAX_INLINED_DEPTH: usize = 2000;
 
 /// The depth of `e` with the entries it calls (`entry_depth`, their bodies' depths with their
 /// parameters at depth 0) and its locals (`local_depth`, by slot) written in place.
-fn inlined_depth(e: &TExpr, entry_depth: &[usize], local_depth: &mut [usize]) -> usize {
+fn inlined_depth(
+    e: &TExpr,
+    entry_depth: &[usize],
+    effective: &[usize],
+    local_depth: &mut [usize],
+) -> usize {
     match &e.kind {
         TKind::Num(_) => 1,
         TKind::Local(slot) => local_depth.get(*slot).copied().unwrap_or(0),
         TKind::Let(pat, value, body) => {
-            let d = inlined_depth(value, entry_depth, local_depth);
+            let d = inlined_depth(value, entry_depth, effective, local_depth);
             match pat {
                 LetPat::Bind(slot) => set_depth(local_depth, *slot, d),
                 LetPat::Parts(a, b) => {
@@ -208,21 +213,22 @@ fn inlined_depth(e: &TExpr, entry_depth: &[usize], local_depth: &mut [usize]) ->
                     set_depth(local_depth, *b, d + 1);
                 }
             }
-            inlined_depth(body, entry_depth, local_depth)
+            inlined_depth(body, entry_depth, effective, local_depth)
         }
         TKind::Call(j, args) => {
             let args = args
                 .iter()
-                .map(|a| inlined_depth(a, entry_depth, local_depth))
+                .map(|a| inlined_depth(a, entry_depth, effective, local_depth))
                 .max()
                 .unwrap_or(0);
-            1 + args + entry_depth.get(*j).copied().unwrap_or(0)
+            let callee = effective.get(*j).copied().unwrap_or(*j);
+            1 + args + entry_depth.get(callee).copied().unwrap_or(0)
         }
         _ => {
             1 + e
                 .children()
                 .into_iter()
-                .map(|c| inlined_depth(c, entry_depth, local_depth))
+                .map(|c| inlined_depth(c, entry_depth, effective, local_depth))
                 .max()
                 .unwrap_or(0)
         }
@@ -238,11 +244,12 @@ fn set_depth(local_depth: &mut [usize], slot: usize, d: usize) {
 /// Rejects entries deeper than [`MAX_INLINED_DEPTH`] with their calls and `let`s in place,
 /// at the first such entry, callees before callers (taken in an order that needs no recursion
 /// through the calls, which can chain as long as the spec is). `calls[i]`: the entries whose
-/// bodies entry i inlines.
+/// bodies entry i inlines; `effective[j]`: the entry whose body a call of j inlines.
 pub(crate) fn check_inlined_depth(
     file: &str,
     entries: &[Entry],
     calls: &[Vec<(usize, Pos)>],
+    effective: &[usize],
 ) -> Result<()> {
     // Kahn's order over the call graph (a DAG: cycles were rejected), callees first.
     let n = entries.len();
@@ -258,7 +265,7 @@ pub(crate) fn check_inlined_depth(
     while let Some(i) = ready.pop() {
         let e = &entries[i];
         let mut local_depth = vec![0usize; e.locals.len()];
-        depth[i] = inlined_depth(&e.body, &depth, &mut local_depth);
+        depth[i] = inlined_depth(&e.body, &depth, effective, &mut local_depth);
         if depth[i] > MAX_INLINED_DEPTH {
             return Err(SpecError::new(
                 file,

@@ -23,6 +23,8 @@ pub(crate) struct Sig {
     pub unit: Vec<usize>,
     pub claims: Vec<syn::Expr>,
     pub checked: Option<(String, Pos, syn::Expr)>,
+    /// `#[implements(name)]`: the definition this entry implements, and where it is named.
+    pub implements: Option<(String, Pos)>,
     pub params: Vec<Param>,
     pub ret: Type,
 }
@@ -149,6 +151,7 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
     let mut unit = Vec::new();
     let mut claims = Vec::new();
     let mut checked = None;
+    let mut implements: Option<(String, Pos)> = None;
     for attr in &f.attrs {
         let path = attr.path();
         let aname = path.get_ident().map(|i| i.to_string()).unwrap_or_default();
@@ -168,8 +171,9 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
                     .parse_args()
                     .map_err(|e| syn_error(file, Pos::of(attr.span()), &e))?;
                 let n: u32 = lit.base10_parse().unwrap_or(0);
-                if !(1..=14).contains(&n) {
-                    return Err(err_at(file, lit.span(), "a table row is a number from 1 to 14"));
+                if crate::table::row_title(n).is_none() {
+                    let msg = format!("a table row is a number from 1 to {}", crate::table::ROWS.len());
+                    return Err(err_at(file, lit.span(), msg));
                 }
                 if row.replace(n).is_some() {
                     return Err(err_at(file, attr.span(), "duplicate `#[row]` attribute"));
@@ -218,19 +222,50 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
                     return Err(err_at(file, attr.span(), "duplicate `#[checked]` attribute"));
                 }
             }
+            "implements" => {
+                let id: syn::Ident = attr
+                    .parse_args()
+                    .map_err(|e| syn_error(file, Pos::of(attr.span()), &e))?;
+                let target = ident_name(file, &id)?;
+                if implements.replace((target, Pos::of(id.span()))).is_some() {
+                    return Err(err_at(file, attr.span(), "duplicate `#[implements]` attribute"));
+                }
+            }
             _ => {
                 return Err(err_at(
                     file,
                     attr.span(),
                     format!(
-                        "unknown attribute `{}`: expected `#[row(N)]`, `#[literal]`, `#[unit(..)]`, `#[equals(..)]` or `#[checked(name, guard)]`",
+                        "unknown attribute `{}`: expected `#[row(N)]`, `#[literal]`, `#[unit(..)]`, `#[equals(..)]`, `#[checked(name, guard)]` or `#[implements(name)]`",
                         quote::ToTokens::to_token_stream(path).to_string().replace(' ', "")
                     ),
                 ))
             }
         }
     }
-    let kind = if public {
+    if let Some((target, _)) = &implements {
+        let refused = if public {
+            Some("is not `pub`: the definition it implements is the public function")
+        } else if literal {
+            Some("is not `#[literal]`: the table's form as written is an entry of its own")
+        } else if checked.is_some() {
+            Some("takes no `#[checked]`: the checked variant is that of its definition")
+        } else if row.is_some() || !unit.is_empty() {
+            Some("takes its row and its `#[unit]` assumptions from its definition")
+        } else {
+            None
+        };
+        if let Some(why) = refused {
+            return Err(SpecError::new(
+                file,
+                pos,
+                format!("`{name}` implements `{target}`, so it {why}"),
+            ));
+        }
+    }
+    let kind = if implements.is_some() {
+        EntryKind::Implementation
+    } else if public {
         if literal {
             return Err(SpecError::new(
                 file,
@@ -274,13 +309,6 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
         }
     }
     if matches!(kind, EntryKind::Public | EntryKind::Literal) {
-        if row.is_none() {
-            return Err(SpecError::new(
-                file,
-                pos,
-                format!("entry `{name}` needs a table row: `#[row(N)]`"),
-            ));
-        }
         for p in &params {
             if !p.ty.is_storable() || p.ty == Type::Bool {
                 return Err(SpecError::new(
@@ -307,6 +335,7 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
         unit,
         claims,
         checked,
+        implements,
         params,
         ret,
     })
