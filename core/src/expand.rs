@@ -222,7 +222,12 @@ impl Expander<'_> {
     fn eval(&mut self, env: &mut Vec<Option<Value>>, e: &TExpr) -> Value {
         match &e.kind {
             TKind::Num(r) => Value::S(self.g.constant(*r)),
-            TKind::Local(slot) => env[*slot].clone().unwrap_or(Value::S(self.g.int(0))),
+            TKind::Local(slot) => env[*slot].clone().unwrap_or_else(|| {
+                panic!(
+                    "expansion: local slot {slot} read before it is bound (line {})",
+                    e.pos.line
+                )
+            }),
             TKind::Neg(x) => {
                 let v = self.eval(env, x);
                 self.map(&v, |g, a| g.neg(a))
@@ -313,7 +318,11 @@ impl Expander<'_> {
                     (Value::Q(q), Field::V) => Value::V([q[1], q[2], q[3]]),
                     (Value::V(a) | Value::R(a), Field::Comp(i)) => Value::S(a[*i]),
                     (Value::M3(m), Field::Entry(i, j)) => Value::S(m[*i][*j]),
-                    (other, _) => other,
+                    (other, f) => panic!(
+                        "expansion: field {f:?} of a {other:?} (line {}): the check let through \
+                         a field its type has not",
+                        e.pos.line
+                    ),
                 }
             }
             TKind::MakeQuat(s, v) => {
@@ -400,7 +409,9 @@ impl Expander<'_> {
                 }
                 Value::M4(out)
             }
-            (x, _) => x.clone(),
+            (a, b) => {
+                panic!("expansion: product of {a:?} and {b:?}, which the check should have refused")
+            }
         }
     }
 
@@ -442,12 +453,14 @@ impl Expander<'_> {
                     }
                     Value::M4(out)
                 }
-                other => other.clone(),
+                other => panic!("expansion: transpose of {other:?}"),
             },
             (Builtin::IsFinite, [a]) => Value::B(self.g.is_finite(a.scalar())),
             (Builtin::TypeConst(c), _) => Value::S(self.g.type_const(c)),
             (Builtin::Unlikely, [a]) => a.clone(),
-            (_, _) => Value::S(self.g.int(0)),
+            (bi, args) => panic!(
+                "expansion: built-in {bi:?} of {args:?}, which the check should have refused"
+            ),
         }
     }
 }
