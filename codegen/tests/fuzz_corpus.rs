@@ -1,22 +1,38 @@
-//! The spec fuzzer's property (fuzz/src/check.rs) on its committed corpus, every crash it found
-//! included, and on mutations of the project's spec (a bounded proptest): every malformed spec
-//! is an error with a position, every accepted one generates code that parses.
+//! The spec fuzzer's property (fuzz/src/check.rs) on its corpus, and on mutations of the
+//! project's spec (a bounded proptest): every malformed spec is an error with a position, every
+//! accepted one generates code that parses.
+//!
+//! The corpus is derived, not copied: the project's spec, every example spec of
+//! `codegen/tests/examples/{pass,fail,run}`, and every input a fuzzer found and that was kept in
+//! `fuzz/regressions/`. `fuzz/seed-corpus.sh` writes the same files into `fuzz/corpus/spec` for
+//! `cargo fuzz run spec`.
 
 use proptest::prelude::*;
 
 #[path = "../../fuzz/src/check.rs"]
 mod check;
 
-fn corpus() -> Vec<(String, Vec<u8>)> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../fuzz/corpus/spec");
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{dir}: {e}"))
+/// The files of `dir` (relative to the workspace) whose names end in `suffix`, sorted.
+fn files(dir: &str, suffix: &str) -> Vec<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(dir);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file())
+        .filter(|p| p.is_file() && p.to_string_lossy().ends_with(suffix))
         .collect();
     files.sort();
     files
+}
+
+fn corpus() -> Vec<(String, Vec<u8>)> {
+    let mut paths = vec![std::path::Path::new(quatspec_core::SPEC_PATH).to_path_buf()];
+    for kind in ["pass", "fail", "run"] {
+        paths.extend(files(&format!("codegen/tests/examples/{kind}"), ".qspec"));
+    }
+    paths.extend(files("fuzz/regressions", ""));
+    paths
         .into_iter()
+        .filter(|p| p.file_name().is_some_and(|n| n != "README.md"))
         .map(|p| {
             let bytes = std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             (p.display().to_string(), bytes)
@@ -27,7 +43,7 @@ fn corpus() -> Vec<(String, Vec<u8>)> {
 #[test]
 fn the_fuzz_corpus_holds_the_property() {
     let files = corpus();
-    assert!(files.len() >= 10, "the corpus is missing");
+    assert!(files.len() >= 70, "the corpus is missing: {} files", files.len());
     let failures: Vec<String> = files
         .iter()
         .filter_map(|(name, bytes)| check::check(bytes).err().map(|e| format!("{name}: {e}")))
