@@ -1,5 +1,6 @@
-//! Every function of the public API (shared/API.md) exists with its exact signature in all four
-//! modules. This file fails to compile when one is missing or re-signed.
+//! Every function of the public API (the crate-level rustdoc of `quatspec` lists them by table
+//! row) exists with its exact signature in all four modules. This file fails to compile when one
+//! is missing or re-signed.
 
 macro_rules! check_api {
     ($m:path, $t:ty) => {{
