@@ -1,95 +1,58 @@
-//! Builders of syn's syntax tree for the code the emitter writes.
+//! Builders of syn's syntax tree for the code the generator writes.
 //!
-//! The emitter builds the tree of each function body directly, as syn would parse it from the
-//! same text, instead of writing tokens that syn then parses again for prettyplease: in a
-//! build script, which runs unoptimized, that parse was 40% of the generation time
-//! (BENCHMARKS.md, 38). Each builder gives the node that syn's parser gives for the code in
-//! its doc, so that prettyplease prints the same text either way; the tests
-//! `each_builder_gives_what_syn_parses` hold them to that.
+//! The renderers build the tree of every item directly, as syn would parse it from the same
+//! text, instead of writing tokens that syn then parses again for prettyplease: in a build
+//! script, which runs unoptimized, that parse was 40% of the generation time. Each builder
+//! gives the node that syn's parser gives for the code in its doc, so that prettyplease prints
+//! the same text either way; the tests `each_builder_gives_what_syn_parses` hold them to that.
 
 use proc_macro2::{Ident, Span, TokenStream};
-use syn::punctuated::Punctuated;
 use syn::{
-    AttrStyle, Attribute, BinOp, Block, Expr, ExprArray, ExprBinary, ExprBlock, ExprCall,
-    ExprField, ExprIf, ExprLit, ExprMethodCall, ExprParen, ExprPath, ExprTuple, ExprUnary, Index,
-    Item, ItemFn, Lit, LitBool, LitFloat, LitInt, LitStr, Local, LocalInit, Member, Meta,
-    MetaNameValue, Pat, PatIdent, PatSlice, PatTuple, PatWild, Path, PathSegment, Stmt, UnOp,
+    AngleBracketedGenericArguments, AttrStyle, Attribute, BinOp, Block, Expr, ExprArray,
+    ExprBinary, ExprBlock, ExprCall, ExprField, ExprIf, ExprIndex, ExprLit, ExprMethodCall,
+    ExprParen, ExprPath, ExprRepeat, ExprReturn, ExprTuple, ExprUnary, ExprUnsafe, FnArg,
+    GenericArgument, Index, Item, ItemFn, ItemMod, ItemUse, Lit, LitBool, LitFloat, LitInt, LitStr,
+    Local, LocalInit, MacroDelimiter, Member, Meta, MetaList, MetaNameValue, Pat, PatIdent,
+    PatSlice, PatTuple, PatType, PatWild, Path, PathArguments, PathSegment, ReturnType, Stmt, Type,
+    TypeArray, TypePath, TypeTuple, UnOp, UseGlob, UseName, UsePath, UseTree, Visibility,
 };
-
-/// The item `tokens` declare, parsed; if they do not parse (a bug of the generator), a
-/// `compile_error!` that says so in its place.
-pub fn item(tokens: TokenStream) -> Item {
-    syn::parse2(tokens).unwrap_or_else(|e| compile_error(&e))
-}
-
-/// The function `tokens` declare (attributes and signature, with an empty body `{}`), with
-/// the attributes `first` before theirs and the body `stmts`: only the small part around the
-/// body is parsed.
-pub fn item_fn(first: Vec<Attribute>, tokens: TokenStream, stmts: Vec<Stmt>) -> Item {
-    match syn::parse2::<ItemFn>(tokens) {
-        Ok(mut f) => {
-            f.attrs.splice(0..0, first);
-            f.block.stmts = stmts;
-            Item::Fn(f)
-        }
-        Err(e) => compile_error(&e),
-    }
-}
 
 /// `#[doc = "text"]`, which prettyplease prints as `///text`.
 pub fn doc(text: &str) -> Attribute {
-    Attribute {
-        pound_token: Default::default(),
-        style: AttrStyle::Outer,
-        bracket_token: Default::default(),
-        meta: Meta::NameValue(MetaNameValue {
-            path: Path::from(Ident::new("doc", Span::call_site())),
-            eq_token: Default::default(),
-            value: lit(Lit::Str(LitStr::new(text, Span::call_site()))),
-        }),
-    }
-}
-
-/// `compile_error!` with the message that the generator's tokens do not parse, and why.
-pub fn compile_error(e: &syn::Error) -> Item {
-    let msg = format!("quatspec-codegen produced tokens that do not parse: {e}");
-    syn::parse_quote! { compile_error!(#msg); }
+    outer(Meta::NameValue(MetaNameValue {
+        path: path_of(&["doc"]),
+        eq_token: Default::default(),
+        value: lit(Lit::Str(LitStr::new(text, Span::call_site()))),
+    }))
 }
 
 /// `name`, a variable.
-pub fn var(name: &Ident) -> Expr {
-    path_of(std::slice::from_ref(name))
+pub fn var(name: &str) -> Expr {
+    path(&[name])
 }
 
 /// `a::b::c`.
 pub fn path(segments: &[&str]) -> Expr {
-    let idents: Vec<Ident> = segments
-        .iter()
-        .map(|s| Ident::new(s, Span::call_site()))
-        .collect();
-    path_of(&idents)
-}
-
-fn path_of(segments: &[Ident]) -> Expr {
-    let mut p = Punctuated::new();
-    for s in segments {
-        p.push(PathSegment::from(s.clone()));
-    }
     Expr::Path(ExprPath {
         attrs: Vec::new(),
         qself: None,
-        path: Path {
-            leading_colon: None,
-            segments: p,
-        },
+        path: path_of(segments),
     })
 }
 
-/// The variable an expression is, if it is one.
-pub fn as_var(e: &Expr) -> Option<&Ident> {
-    match e {
-        Expr::Path(p) if p.qself.is_none() && p.attrs.is_empty() => p.path.get_ident(),
-        _ => None,
+/// The identifier `name`.
+pub fn ident(name: &str) -> Ident {
+    Ident::new(name, Span::call_site())
+}
+
+/// The path `a::b::c`.
+fn path_of(segments: &[&str]) -> Path {
+    Path {
+        leading_colon: None,
+        segments: segments
+            .iter()
+            .map(|s| PathSegment::from(ident(s)))
+            .collect(),
     }
 }
 
@@ -160,7 +123,7 @@ pub fn method(receiver: Expr, name: &str, args: Vec<Expr>) -> Expr {
         attrs: Vec::new(),
         receiver: Box::new(receiver),
         dot_token: Default::default(),
-        method: Ident::new(name, Span::call_site()),
+        method: ident(name),
         turbofish: None,
         paren_token: Default::default(),
         args: args.into_iter().collect(),
@@ -237,18 +200,13 @@ pub fn let_stmt(pat: Pat, e: Expr) -> Stmt {
     })
 }
 
-/// Whether a statement is `let _ = ..;`.
-pub fn is_discard(s: &Stmt) -> bool {
-    matches!(s, Stmt::Local(l) if matches!(l.pat, Pat::Wild(_)))
-}
-
 /// The pattern `name`.
-pub fn pat_var(name: &Ident) -> Pat {
+pub fn pat_var(name: &str) -> Pat {
     Pat::Ident(PatIdent {
         attrs: Vec::new(),
         by_ref: None,
         mutability: None,
-        ident: name.clone(),
+        ident: ident(name),
         subpat: None,
     })
 }
@@ -279,6 +237,288 @@ pub fn pat_array(elems: Vec<Pat>) -> Pat {
     })
 }
 
+/// `let mut name = e;`.
+pub fn let_mut(name: &str, e: Expr) -> Stmt {
+    let pat = Pat::Ident(PatIdent {
+        attrs: Vec::new(),
+        by_ref: None,
+        mutability: Some(Default::default()),
+        ident: ident(name),
+        subpat: None,
+    });
+    let_stmt(pat, e)
+}
+
+/// `let name: ty = e;`.
+pub fn let_typed(name: &str, ty: Type, e: Expr) -> Stmt {
+    let pat = Pat::Type(PatType {
+        attrs: Vec::new(),
+        pat: Box::new(pat_var(name)),
+        colon_token: Default::default(),
+        ty: Box::new(ty),
+    });
+    let_stmt(pat, e)
+}
+
+/// `e;`.
+pub fn semi(e: Expr) -> Stmt {
+    Stmt::Expr(e, Some(Default::default()))
+}
+
+/// `e` as a statement without a semicolon (a block, an `if` or the tail).
+pub fn expr_stmt(e: Expr) -> Stmt {
+    Stmt::Expr(e, None)
+}
+
+/// `[e; n]`.
+pub fn repeat(e: Expr, n: u64) -> Expr {
+    Expr::Repeat(ExprRepeat {
+        attrs: Vec::new(),
+        bracket_token: Default::default(),
+        expr: Box::new(e),
+        semi_token: Default::default(),
+        len: Box::new(int(n)),
+    })
+}
+
+/// `e[i]`.
+pub fn index(e: Expr, i: u64) -> Expr {
+    Expr::Index(ExprIndex {
+        attrs: Vec::new(),
+        expr: Box::new(e),
+        bracket_token: Default::default(),
+        index: Box::new(int(i)),
+    })
+}
+
+/// `name::<arg>(args..)`, with a constant generic argument.
+pub fn call_generic(name: &str, arg: Expr, args: Vec<Expr>) -> Expr {
+    let mut segment = PathSegment::from(ident(name));
+    segment.arguments = PathArguments::AngleBracketed(AngleBracketedGenericArguments {
+        colon2_token: Some(Default::default()),
+        lt_token: Default::default(),
+        args: std::iter::once(GenericArgument::Const(arg)).collect(),
+        gt_token: Default::default(),
+    });
+    let func = Expr::Path(ExprPath {
+        attrs: Vec::new(),
+        qself: None,
+        path: Path {
+            leading_colon: None,
+            segments: std::iter::once(segment).collect(),
+        },
+    });
+    call(func, args)
+}
+
+/// `return e`.
+pub fn ret(e: Expr) -> Expr {
+    Expr::Return(ExprReturn {
+        attrs: Vec::new(),
+        return_token: Default::default(),
+        expr: Some(Box::new(e)),
+    })
+}
+
+/// `if cond { then.. }`.
+pub fn if_then(cond: Expr, then: Vec<Stmt>) -> Expr {
+    Expr::If(ExprIf {
+        attrs: Vec::new(),
+        if_token: Default::default(),
+        cond: Box::new(cond),
+        then_branch: Block {
+            brace_token: Default::default(),
+            stmts: then,
+        },
+        else_branch: None,
+    })
+}
+
+/// `unsafe { stmts.. }`.
+pub fn unsafe_block(stmts: Vec<Stmt>) -> Expr {
+    Expr::Unsafe(ExprUnsafe {
+        attrs: Vec::new(),
+        unsafe_token: Default::default(),
+        block: Block {
+            brace_token: Default::default(),
+            stmts,
+        },
+    })
+}
+
+/// `#[attrs..] { stmts.. }`, a block expression.
+pub fn block_expr(attrs: Vec<Attribute>, stmts: Vec<Stmt>) -> Expr {
+    Expr::Block(ExprBlock {
+        attrs,
+        label: None,
+        block: Block {
+            brace_token: Default::default(),
+            stmts,
+        },
+    })
+}
+
+/// The type `name` (`f64`, `bool`).
+pub fn ty(name: &str) -> Type {
+    Type::Path(TypePath {
+        qself: None,
+        path: path_of(&[name]),
+    })
+}
+
+/// The type `[elem; n]`.
+pub fn ty_array(elem: Type, n: u64) -> Type {
+    Type::Array(TypeArray {
+        bracket_token: Default::default(),
+        elem: Box::new(elem),
+        semi_token: Default::default(),
+        len: int(n),
+    })
+}
+
+/// The type `(elems..)`, of two or more.
+pub fn ty_tuple(elems: Vec<Type>) -> Type {
+    Type::Tuple(TypeTuple {
+        paren_token: Default::default(),
+        elems: elems.into_iter().collect(),
+    })
+}
+
+/// The type `name<arg>` (`Option<f64>`).
+pub fn ty_generic(name: &str, arg: Type) -> Type {
+    let mut segment = PathSegment::from(ident(name));
+    segment.arguments = PathArguments::AngleBracketed(AngleBracketedGenericArguments {
+        colon2_token: None,
+        lt_token: Default::default(),
+        args: std::iter::once(GenericArgument::Type(arg)).collect(),
+        gt_token: Default::default(),
+    });
+    Type::Path(TypePath {
+        qself: None,
+        path: Path {
+            leading_colon: None,
+            segments: std::iter::once(segment).collect(),
+        },
+    })
+}
+
+/// `#[name]`.
+pub fn attr(name: &str) -> Attribute {
+    outer(Meta::Path(path_of(&[name])))
+}
+
+/// `#[name(tokens)]`: as syn's own tree, the arguments are tokens.
+pub fn attr_list(name: &str, tokens: TokenStream) -> Attribute {
+    outer(Meta::List(MetaList {
+        path: path_of(&[name]),
+        delimiter: MacroDelimiter::Paren(Default::default()),
+        tokens,
+    }))
+}
+
+fn outer(meta: Meta) -> Attribute {
+    Attribute {
+        pound_token: Default::default(),
+        style: AttrStyle::Outer,
+        bracket_token: Default::default(),
+        meta,
+    }
+}
+
+fn visibility(public: bool) -> Visibility {
+    if public {
+        Visibility::Public(Default::default())
+    } else {
+        Visibility::Inherited
+    }
+}
+
+/// A function's signature: `pub fn name(params..) -> ret` (`pub` where `public`).
+pub struct Signature<'a> {
+    pub public: bool,
+    pub name: &'a str,
+    pub params: Vec<(String, Type)>,
+    pub ret: Type,
+}
+
+/// The function `sig` with the attributes `attrs` and the body `stmts`.
+pub fn item_fn(attrs: Vec<Attribute>, sig: Signature, stmts: Vec<Stmt>) -> Item {
+    let inputs = sig
+        .params
+        .into_iter()
+        .map(|(name, ty)| {
+            FnArg::Typed(PatType {
+                attrs: Vec::new(),
+                pat: Box::new(pat_var(&name)),
+                colon_token: Default::default(),
+                ty: Box::new(ty),
+            })
+        })
+        .collect();
+    Item::Fn(ItemFn {
+        attrs,
+        vis: visibility(sig.public),
+        sig: syn::Signature {
+            constness: None,
+            asyncness: None,
+            unsafety: None,
+            abi: None,
+            fn_token: Default::default(),
+            ident: ident(sig.name),
+            generics: Default::default(),
+            paren_token: Default::default(),
+            inputs,
+            variadic: None,
+            output: ReturnType::Type(Default::default(), Box::new(sig.ret)),
+        },
+        block: Box::new(Block {
+            brace_token: Default::default(),
+            stmts,
+        }),
+    })
+}
+
+/// `mod name { items.. }` (`pub` where `public`), with the attributes `attrs`.
+pub fn item_mod(attrs: Vec<Attribute>, public: bool, name: &str, items: Vec<Item>) -> Item {
+    Item::Mod(ItemMod {
+        attrs,
+        vis: visibility(public),
+        unsafety: None,
+        mod_token: Default::default(),
+        ident: ident(name),
+        content: Some((Default::default(), items)),
+        semi: None,
+    })
+}
+
+/// `use a::b::c;`, or with `glob`, `use a::b::c::*;`.
+pub fn item_use(segments: &[&str], glob: bool) -> Item {
+    let (mut tree, prefix) = match segments.split_last() {
+        Some((last, rest)) if !glob => (UseTree::Name(UseName { ident: ident(last) }), rest),
+        _ => (
+            UseTree::Glob(UseGlob {
+                star_token: Default::default(),
+            }),
+            segments,
+        ),
+    };
+    for s in prefix.iter().rev() {
+        tree = UseTree::Path(UsePath {
+            ident: ident(s),
+            colon2_token: Default::default(),
+            tree: Box::new(tree),
+        });
+    }
+    Item::Use(ItemUse {
+        attrs: Vec::new(),
+        vis: Visibility::Inherited,
+        use_token: Default::default(),
+        leading_colon: None,
+        tree,
+        semi_token: Default::default(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -301,8 +541,8 @@ mod tests {
 
     #[test]
     fn each_builder_gives_what_syn_parses() {
-        let t = Ident::new("t0", Span::call_site());
-        let x = || var(&t);
+        let t = "t0";
+        let x = || var(t);
         same_expr(x(), quote! { t0 });
         same_expr(path(&["f32", "NAN"]), quote! { f32::NAN });
         same_expr(float("0.5"), quote! { 0.5 });
@@ -329,7 +569,7 @@ mod tests {
         same_expr(tuple(vec![x(), add.clone()]), quote! { (t0, t0 + 1.0) });
         let branch = if_else(
             binary(x(), BinOp::Gt(Default::default()), float("0.0")),
-            block(vec![let_stmt(pat_var(&t), add.clone())], x()),
+            block(vec![let_stmt(pat_var(t), add.clone())], x()),
             block(Vec::new(), float("1.0")),
         );
         same_expr(
@@ -338,9 +578,9 @@ mod tests {
         );
         let stmts = vec![
             let_stmt(pat_wild(), x()),
-            let_stmt(pat_tuple(vec![pat_var(&t), pat_wild()]), branch),
+            let_stmt(pat_tuple(vec![pat_var(t), pat_wild()]), branch),
             let_stmt(
-                pat_array(vec![pat_array(vec![pat_var(&t)]), pat_wild()]),
+                pat_array(vec![pat_array(vec![pat_var(t)]), pat_wild()]),
                 x(),
             ),
         ];
@@ -364,9 +604,85 @@ mod tests {
             fn f() {}
         };
         assert!(parsed.attrs == vec![doc(" A \"doc\" line, with ‖q‖."), doc("")]);
-        assert_eq!(as_var(&x()).map(|i| i.to_string()), Some("t0".into()));
-        assert_eq!(as_var(&add), None);
-        assert!(is_discard(&let_stmt(pat_wild(), x())));
-        assert!(!is_discard(&let_stmt(pat_var(&t), x())));
+    }
+
+    #[test]
+    fn each_item_builder_gives_what_syn_parses() {
+        let same = |built: Item, text: proc_macro2::TokenStream| {
+            let parsed: Item = syn::parse2(text.clone()).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert!(
+                built == parsed,
+                "{text}: built {built:?}\nparsed {parsed:?}"
+            );
+        };
+        let q = ty_array(ty("f32"), 4);
+        let stmts = vec![
+            Stmt::Item(item_use(&["core", "arch", "x86_64"], true)),
+            let_mut("out", repeat(float("0.0f32"), 4)),
+            let_typed("c", q.clone(), array(vec![index(var("q"), 2)])),
+            expr_stmt(if_then(
+                boolean(true),
+                vec![semi(ret(array(vec![field(var("v"), 0)])))],
+            )),
+            expr_stmt(block_expr(
+                vec![attr_list("cfg", quote! { not(test) })],
+                vec![semi(call_generic(
+                    "_mm_shuffle_ps",
+                    int(3),
+                    vec![var("a"), var("a")],
+                ))],
+            )),
+            expr_stmt(unsafe_block(vec![semi(call(var("f"), Vec::new()))])),
+            expr_stmt(var("out")),
+        ];
+        let sig = Signature {
+            public: true,
+            name: "f",
+            params: vec![("q".into(), q), ("t".into(), ty("f32"))],
+            ret: ty_generic("Option", ty_tuple(vec![ty("f32"), ty("bool")])),
+        };
+        let attrs = vec![
+            doc(" F."),
+            attr("inline"),
+            attr_list("allow", quote! { x::y }),
+        ];
+        same(
+            item_fn(attrs, sig, stmts),
+            quote! {
+                #[doc = " F."]
+                #[inline]
+                #[allow(x::y)]
+                pub fn f(q: [f32; 4], t: f32) -> Option<(f32, bool)> {
+                    use core::arch::x86_64::*;
+                    let mut out = [0.0f32; 4];
+                    let c: [f32; 4] = [q[2]];
+                    if true {
+                        return [v.0];
+                    }
+                    #[cfg(not(test))]
+                    {
+                        _mm_shuffle_ps::<3>(a, a);
+                    }
+                    unsafe {
+                        f();
+                    }
+                    out
+                }
+            },
+        );
+        let inner = vec![item_use(&["super", "math"], false)];
+        same(
+            item_mod(vec![doc(" M.")], true, "table", inner),
+            quote! {
+                #[doc = " M."]
+                pub mod table {
+                    use super::math;
+                }
+            },
+        );
+        same(
+            item_mod(Vec::new(), false, "math", Vec::new()),
+            quote! { mod math {} },
+        );
     }
 }

@@ -44,7 +44,7 @@ use quatspec_core::layout::Layout;
 use quatspec_core::model::{Func, Param, Type};
 use quatspec_core::rational::Rational;
 
-use crate::{ast, emit, Scalar};
+use crate::{plan, render, Scalar};
 
 /// Where the lanes of a factor vector come from: a quaternion parameter (lane k of the loaded
 /// vector is its storage index k) or the values the scalar code computes first, gathered into
@@ -258,7 +258,7 @@ impl LaneForm {
 struct Reading<'a> {
     g: &'a Graph,
     params: &'a [Param],
-    res: &'a emit::Resolver<'a>,
+    res: &'a plan::Resolver<'a>,
     /// In a guarded form, the splats read so far, by node: a factor is a splat only where its
     /// computation is entered here, which the vector code then follows.
     splats: Option<&'a RefCell<BTreeMap<Id, Splat>>>,
@@ -657,7 +657,7 @@ fn splat_constant(r: Rational) -> Option<f32> {
 /// (normalize's in-range arm, q / ‖q‖). The condition and the rare arm are scalar code; the
 /// sums of four lanes that the condition reads are computed as splats before it, and read
 /// from lane 0.
-fn guarded(g: &Graph, outputs: &[Id], params: &[Param], res: &emit::Resolver) -> Option<LaneForm> {
+fn guarded(g: &Graph, outputs: &[Id], params: &[Param], res: &plan::Resolver) -> Option<LaneForm> {
     let outs: Vec<Id> = outputs.iter().map(|&o| res.resolve(o)).collect();
     let Node::Proj(b, _) = g.node(outs[0]) else {
         return None;
@@ -830,7 +830,7 @@ pub fn recognize(g: &Graph, outputs: &[Id], params: &[Param]) -> Option<LaneForm
     if !(outputs.len() == 3 || outputs.len() == 4) || clashes(params) {
         return None;
     }
-    let res = emit::Resolver::new(g, Scalar::F32);
+    let res = plan::Resolver::new(g, Scalar::F32);
     if outputs.len() == 4 {
         if let Some(form) = guarded(g, outputs, params, &res) {
             return Some(form);
@@ -1229,8 +1229,8 @@ impl LaneForm {
                 }
                 None if level == 0 => {
                     let ids: Vec<Id> = stage.values.iter().map(|(id, _)| *id).collect();
-                    let (pre, exprs) =
-                        emit::emit(g, &ids, params, layout, Scalar::F32).into_parts();
+                    let plan = plan::plan(g, &ids, params, layout, Scalar::F32);
+                    let (pre, exprs) = render::scalar::parts(&plan, Scalar::F32);
                     let mut elems = vec![quote! { 0.0 }; 4];
                     for (e, (_, lane)) in exprs.iter().zip(&stage.values) {
                         elems[*lane as usize] = e.to_token_stream();
@@ -1300,31 +1300,31 @@ impl LaneForm {
                 s.sums(&mut sums);
             }
         });
-        let bound: Vec<(Id, Ident)> = sums
+        let bound: Vec<(Id, plan::Name)> = sums
             .iter()
             .enumerate()
-            .map(|(k, s)| (s.id(), format_ident!("simd_sum{k}")))
+            .map(|(k, s)| (s.id(), plan::Name::from(format!("simd_sum{k}"))))
             .collect();
         let vectors: Vec<Ident> = sums.iter().map(|s| w.splat(s)).collect();
-        let cond = emit::emit_bound(g, &[guard.cond], params, layout, Scalar::F32, &bound);
-        let (cstmts, cexpr) = cond.into_single();
-        // The rare arm reads the parameters; the condition's discards of them go.
-        let cstmts: Vec<syn::Stmt> = cstmts.into_iter().filter(|s| !ast::is_discard(s)).collect();
-        let cexpr = cexpr.map_or_else(|| quote! { false }, |e| e.to_token_stream());
-        let cond_code = quote! { #(#cstmts)* #cexpr }.to_string();
+        let cond = plan::plan_bound(g, &[guard.cond], params, layout, Scalar::F32, &bound);
+        // The rare arm reads the parameters; the condition does not discard them.
+        let (cstmts, cexpr) = render::scalar::condition(&cond, Scalar::F32);
         let extract: Vec<TokenStream> = bound
             .iter()
             .zip(&vectors)
-            .filter(|((_, name), _)| reads(&cond_code, &name.to_string()))
-            .map(|((_, name), v)| quote! { let #name = _mm_cvtss_f32(#v); })
+            .filter(|((_, name), _)| cond.reads(name))
+            .map(|((_, name), v)| {
+                let name = format_ident!("{}", &**name);
+                quote! { let #name = _mm_cvtss_f32(#v); }
+            })
             .collect();
         w.ops.lane_sums_read = extract.len();
         let pre = std::mem::take(&mut w.stmts);
         let v = w.tree(&self.tree, [false; 4]);
         let rest = std::mem::take(&mut w.stmts);
-        let cold = emit::emit(g, &guard.then, params, layout, Scalar::F32);
-        let allow = crate::negated_comparison_allow(cold.negated_comparison);
-        let (cold_stmts, cold_values) = cold.into_parts();
+        let cold = plan::plan(g, &guard.then, params, layout, Scalar::F32);
+        let allow = crate::negated_comparison_allow(cold.negated_comparison());
+        let (cold_stmts, cold_values) = render::scalar::parts(&cold, Scalar::F32);
         let many = (params.len() > 7).then(|| quote! { #[allow(clippy::too_many_arguments)] });
         let decls: Vec<TokenStream> = params
             .iter()
@@ -1363,12 +1363,6 @@ impl LaneForm {
         };
         (body, w.ops, w.missing)
     }
-}
-
-/// Whether Rust code (as tokens printed) reads the variable `name`.
-fn reads(code: &str, name: &str) -> bool {
-    code.split(|c: char| !(c.is_alphanumeric() || c == '_'))
-        .any(|word| word == name)
 }
 
 #[cfg(test)]

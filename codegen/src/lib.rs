@@ -8,9 +8,10 @@
 
 pub mod ast;
 pub mod doc;
-pub mod emit;
 pub mod lanes;
 pub mod latex;
+pub mod plan;
+pub mod render;
 
 use std::collections::BTreeSet;
 
@@ -21,7 +22,7 @@ use quatspec_core::expand::{expand_entry, expand_with, Expanded};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Entry, EntryKind, Func, Spec, Type};
 
-pub use emit::OpCount;
+pub use plan::OpCount;
 pub use quatspec_core::sha256::sha256_hex;
 
 /// The generator's version, written into every header.
@@ -89,6 +90,19 @@ pub struct Function {
     pub item: syn::Item,
     pub ops: OpCount,
     pub funcs: BTreeSet<Func>,
+}
+
+/// The Rust type of a value of type `ty` in `scalar`'s code.
+fn rust_type(ty: Type, scalar: Scalar) -> syn::Type {
+    let t = || ast::ty(scalar.name());
+    match ty {
+        Type::Scalar => t(),
+        Type::Bool => ast::ty("bool"),
+        Type::Vec3 | Type::Row3 => ast::ty_array(t(), 3),
+        Type::Quat => ast::ty_array(t(), 4),
+        Type::Mat3 => ast::ty_array(ast::ty_array(t(), 3), 3),
+        Type::Mat4 => ast::ty_array(ast::ty_array(t(), 4), 4),
+    }
 }
 
 fn ty_tokens(ty: Type, scalar: Scalar) -> TokenStream {
@@ -220,7 +234,7 @@ fn function_from(
 ) -> Vec<Function> {
     let e = &spec.entries[idx];
     let x = &graphs.body;
-    let body = emit::emit(&x.graph, &x.outputs, &e.params, layout, scalar);
+    let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
     let lane_form = (lanes && scalar == Scalar::F32 && matches!(e.ret, Type::Quat | Type::Vec3))
         .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
         .flatten()
@@ -228,19 +242,14 @@ fn function_from(
             let body = form.sse2_body(&x.graph, &e.params, layout)?;
             Some((form.is_guarded(), body))
         });
-    let name = format_ident!("{}", e.name);
-    let params: Vec<TokenStream> = e
+    let params: Vec<(String, syn::Type)> = e
         .params
         .iter()
-        .map(|p| {
-            let n = format_ident!("{}", p.name);
-            let t = ty_tokens(p.ty, scalar);
-            quote! { #n: #t }
-        })
+        .map(|p| (p.name.clone(), rust_type(p.ty, scalar)))
         .collect();
-    let ret = ty_tokens(e.ret, scalar);
-    let (ops, funcs, negated) = (body.ops, body.funcs.clone(), body.negated_comparison);
-    let (stmts, result) = body.into_result(e.ret);
+    let ret = rust_type(e.ret, scalar);
+    let (ops, funcs) = (body.ops(), body.funcs());
+    let (stmts, result) = render::scalar::result(&body, e.ret, scalar);
     let mut doc = entry_doc(spec, e, layout, ops);
     let scalar_body = ast::block(stmts, result);
     let fn_body = match lane_form {
@@ -257,7 +266,7 @@ fn function_from(
             };
             let mut stmts = match syn::parse2::<syn::Block>(quote! {{ #sse2 }}) {
                 Ok(b) => b.stmts,
-                Err(err) => vec![syn::Stmt::Item(ast::compile_error(&err))],
+                Err(err) => panic!("quatspec-codegen: SSE2 tokens do not parse: {err}"),
             };
             let cfg_not: syn::Attribute = syn::parse_quote! {
                 #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
@@ -273,35 +282,25 @@ fn function_from(
             stmts
         }
     };
-    let docs = doc_attrs(&doc);
-    let allow = negated_comparison_allow(negated);
-    let item = ast::item_fn(
-        docs,
-        quote! {
-            #[inline]
-            #allow
-            pub fn #name(#(#params),*) -> #ret {}
-        },
-        fn_body,
-    );
+    let mut attrs = doc_attrs(&doc);
+    attrs.push(ast::attr("inline"));
+    attrs.extend(negated_comparison_allow(body.negated_comparison()));
+    let sig = ast::Signature {
+        public: true,
+        name: &e.name,
+        params: params.clone(),
+        ret: ret.clone(),
+    };
     let mut out = vec![Function {
         name: e.name.clone(),
-        item,
+        item: ast::item_fn(attrs, sig, fn_body),
         ops,
         funcs,
     }];
     if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
-        let guard = emit::emit(&g.graph, &g.outputs, &e.params, layout, scalar);
-        let cname = format_ident!("{}", c.name);
-        let args: Vec<syn::Expr> = e
-            .params
-            .iter()
-            .map(|p| ast::var(&format_ident!("{}", p.name)))
-            .collect();
-        let (ops, guard_funcs) = (guard.ops, guard.funcs.clone());
-        let allow = negated_comparison_allow(guard.negated_comparison);
-        let (gstmts, gexpr) = guard.into_single();
-        let gexpr = gexpr.unwrap_or_else(|| ast::boolean(false));
+        let guard = plan::plan(&g.graph, &g.outputs, &e.params, layout, scalar);
+        let args: Vec<syn::Expr> = e.params.iter().map(|p| ast::var(&p.name)).collect();
+        let ops = guard.ops();
         let lines = vec![
             format!("Table row {}: `{}`, checked.", e.row.unwrap_or(0), e.name),
             String::new(),
@@ -314,29 +313,32 @@ fn function_from(
                 e.name
             ),
         ];
-        let docs = doc_attrs(&lines);
+        let mut attrs = doc_attrs(&lines);
+        attrs.push(ast::attr("inline"));
+        attrs.extend(negated_comparison_allow(guard.negated_comparison()));
         // The guard reads only some parameters; the call reads them all.
-        let stmts: Vec<syn::Stmt> = gstmts.into_iter().filter(|s| !ast::is_discard(s)).collect();
+        let (stmts, gexpr) = render::scalar::condition(&guard, scalar);
         // if guard { Some(name(args..)) } else { None }
-        let some = ast::call(ast::path(&["Some"]), vec![ast::call(ast::var(&name), args)]);
+        let some = ast::call(
+            ast::path(&["Some"]),
+            vec![ast::call(ast::var(&e.name), args)],
+        );
         let value = ast::if_else(
             gexpr,
             ast::block(Vec::new(), some),
             ast::block(Vec::new(), ast::path(&["None"])),
         );
+        let sig = ast::Signature {
+            public: true,
+            name: &c.name,
+            params,
+            ret: ast::ty_generic("Option", ret),
+        };
         out.push(Function {
             name: c.name.clone(),
-            item: ast::item_fn(
-                docs,
-                quote! {
-                    #[inline]
-                    #allow
-                    pub fn #cname(#(#params),*) -> Option<#ret> {}
-                },
-                ast::block(stmts, value).stmts,
-            ),
+            item: ast::item_fn(attrs, sig, ast::block(stmts, value).stmts),
             ops,
-            funcs: guard_funcs,
+            funcs: guard.funcs(),
         });
     }
     out
@@ -344,12 +346,8 @@ fn function_from(
 
 /// For a function whose code negates a comparison (`!(a >= b)`, true for NaN as well, as the
 /// spec means it): the allowance of clippy's lint against that form.
-fn negated_comparison_allow(negated: bool) -> TokenStream {
-    if negated {
-        quote! { #[allow(clippy::neg_cmp_op_on_partial_ord)] }
-    } else {
-        quote! {}
-    }
+fn negated_comparison_allow(negated: bool) -> Option<syn::Attribute> {
+    negated.then(|| ast::attr_list("allow", quote! { clippy::neg_cmp_op_on_partial_ord }))
 }
 
 /// The f32 arc cosine, an inline kernel evaluated in f64 (see the file's head).
@@ -621,7 +619,7 @@ fn module_tree(
                 )
             }
         };
-        file_items.push(ast::item(quote! {
+        file_items.push(item_of(quote! {
             #[doc = #math_doc]
             mod math {
                 #(#math_fns)*
@@ -635,7 +633,7 @@ fn module_tree(
         } else {
             quote! {}
         };
-        let mut table = ast::item(quote! {
+        let mut table = item_of(quote! {
             /// The table's formulas exactly as written, for the audit: they fail where the table
             /// fails (division by zero at the identity, half turns, ω = 0). Use the functions of
             /// the parent module instead.
@@ -720,6 +718,10 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
 }
 
 pub use quatspec_core::{project_spec, SPEC_PATH};
+
+fn item_of(tokens: TokenStream) -> syn::Item {
+    syn::parse2(tokens).unwrap_or_else(|e| panic!("{e}"))
+}
 
 #[cfg(test)]
 mod tests {

@@ -14,7 +14,9 @@ mod check;
 
 /// The files of `dir` (relative to the workspace) whose names end in `suffix`, sorted.
 fn files(dir: &str, suffix: &str) -> Vec<std::path::PathBuf> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(dir);
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(dir);
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -43,7 +45,11 @@ fn corpus() -> Vec<(String, Vec<u8>)> {
 #[test]
 fn the_fuzz_corpus_holds_the_property() {
     let files = corpus();
-    assert!(files.len() >= 70, "the corpus is missing: {} files", files.len());
+    assert!(
+        files.len() >= 70,
+        "the corpus is missing: {} files",
+        files.len()
+    );
     let failures: Vec<String> = files
         .iter()
         .filter_map(|(name, bytes)| check::check(bytes).err().map(|e| format!("{name}: {e}")))

@@ -1,0 +1,1 @@
+//! SSE2 lane code as syn's syntax tree.

@@ -1,0 +1,4 @@
+//! Rendering: plans and lane forms as syn's syntax tree, built through [`crate::ast`].
+
+pub mod lanes;
+pub mod scalar;
