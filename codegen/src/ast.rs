@@ -61,6 +61,11 @@ pub fn float(text: &str) -> Expr {
     lit(Lit::Float(LitFloat::new(text, Span::call_site())))
 }
 
+/// An integer literal as written (`0b11_10_01_00`).
+pub fn int_written(text: &str) -> Expr {
+    lit(Lit::Int(LitInt::new(text, Span::call_site())))
+}
+
 /// An unsuffixed integer literal.
 pub fn int(value: u64) -> Expr {
     lit(Lit::Int(LitInt::new(&value.to_string(), Span::call_site())))

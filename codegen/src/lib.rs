@@ -1,8 +1,7 @@
 //! quatspec-codegen: expands the quaternion spec into Rust source.
 //!
-//! spec -> [`quatspec_core`] expansion per layout -> common subexpressions ([`emit`]) -> syn's
-//! syntax tree, built directly for function bodies ([`ast`]) and parsed from `quote` tokens for
-//! the small parts around them -> text with `prettyplease`. The output depends on nothing but
+//! spec -> [`quatspec_core`] expansion per layout -> a plan of each body ([`plan`]) -> syn's
+//! syntax tree ([`render`], through [`ast`]) -> text with `prettyplease`. The output depends on nothing but
 //! the spec text and the generator version: no paths, no timestamps, no hash-map order, no
 //! thread count.
 
@@ -102,18 +101,6 @@ fn rust_type(ty: Type, scalar: Scalar) -> syn::Type {
         Type::Quat => ast::ty_array(t(), 4),
         Type::Mat3 => ast::ty_array(ast::ty_array(t(), 3), 3),
         Type::Mat4 => ast::ty_array(ast::ty_array(t(), 4), 4),
-    }
-}
-
-fn ty_tokens(ty: Type, scalar: Scalar) -> TokenStream {
-    let t = scalar.ident();
-    match ty {
-        Type::Scalar => quote! { #t },
-        Type::Bool => quote! { bool },
-        Type::Vec3 | Type::Row3 => quote! { [#t; 3] },
-        Type::Quat => quote! { [#t; 4] },
-        Type::Mat3 => quote! { [[#t; 3]; 3] },
-        Type::Mat4 => quote! { [[#t; 4]; 4] },
     }
 }
 
@@ -237,11 +224,7 @@ fn function_from(
     let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
     let lane_form = (lanes && scalar == Scalar::F32 && matches!(e.ret, Type::Quat | Type::Vec3))
         .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
-        .flatten()
-        .and_then(|form| {
-            let body = form.sse2_body(&x.graph, &e.params, layout)?;
-            Some((form.is_guarded(), body))
-        });
+        .flatten();
     let params: Vec<(String, syn::Type)> = e
         .params
         .iter()
@@ -254,32 +237,17 @@ fn function_from(
     let scalar_body = ast::block(stmts, result);
     let fn_body = match lane_form {
         None => scalar_body.stmts,
-        Some((guarded, (sse2, lops))) => {
+        Some(form) => {
+            let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
             doc.push(String::new());
-            doc.push(lops.doc(guarded, e.ret == Type::Vec3));
-            // Only the SSE2 form is parsed from tokens; the scalar form is syn's tree already.
-            let sse2 = quote! {
-                #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-                {
-                    #sse2
-                }
-            };
-            let mut stmts = match syn::parse2::<syn::Block>(quote! {{ #sse2 }}) {
-                Ok(b) => b.stmts,
-                Err(err) => panic!("quatspec-codegen: SSE2 tokens do not parse: {err}"),
-            };
-            let cfg_not: syn::Attribute = syn::parse_quote! {
-                #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-            };
-            stmts.push(syn::Stmt::Expr(
-                syn::Expr::Block(syn::ExprBlock {
-                    attrs: vec![cfg_not],
-                    label: None,
-                    block: scalar_body,
-                }),
-                None,
-            ));
-            stmts
+            doc.push(lops.doc(form.is_guarded(), e.ret == Type::Vec3));
+            let sse2_cfg = quote! { all(target_arch = "x86_64", target_feature = "sse2") };
+            let on = ast::attr_list("cfg", sse2_cfg.clone());
+            let off = ast::attr_list("cfg", quote! { not(#sse2_cfg) });
+            vec![
+                ast::expr_stmt(ast::block_expr(vec![on], sse2)),
+                ast::expr_stmt(ast::block_expr(vec![off], scalar_body.stmts)),
+            ]
         }
     };
     let mut attrs = doc_attrs(&doc);

@@ -6,7 +6,7 @@
 //! place. A branch becomes one statement binding its values, and the nodes only one of its arms
 //! needs are computed inside that arm, so untaken work is not done; what both arms compute, and
 //! a branch that both may compute on some of their paths, is computed once before it
-//! ([`hoist`]), so that no branch is planned twice, except in the out-of-line arm of an
+//! (`hoist.rs`), so that no branch is planned twice, except in the out-of-line arm of an
 //! `unlikely` branch, which keeps what it shares with the likely one rather than put it on the
 //! likely path (so a chain of such branches still doubles its code per level).
 
