@@ -14,7 +14,7 @@ use quatspec_core::layout::{Layout, COMPONENTS};
 use quatspec_core::model::{EntryKind, Spec, Type};
 
 use crate::latex;
-use crate::{generate_function, sha256_hex, Scalar, VERSION};
+use crate::{op_counts, sha256_hex, Scalar, VERSION};
 
 /// The command that regenerates the committed `CONVENTIONS.md`.
 pub const DOC_COMMAND: &str =
@@ -940,9 +940,9 @@ impl Doc<'_> {
 
     fn ops(&self, idx: usize) -> Vec<(String, String)> {
         let per = |layout| -> Vec<(String, String)> {
-            generate_function(self.spec, idx, layout, Scalar::F64, false)
+            op_counts(self.spec, idx, layout, Scalar::F64)
                 .into_iter()
-                .map(|f| (f.name, f.ops.to_string()))
+                .map(|(name, ops)| (name, ops.to_string()))
                 .collect()
         };
         let sv = per(Layout::Sv);

@@ -1,28 +1,33 @@
 //! quatspec-codegen: expands the quaternion spec into Rust source.
 //!
 //! spec -> [`quatspec_core`] expansion per layout -> a plan of each body ([`plan`]) -> syn's
-//! syntax tree ([`render`], through [`ast`]) -> text with `prettyplease`. The output depends on nothing but
-//! the spec text and the generator version: no paths, no timestamps, no hash-map order, no
-//! thread count.
+//! syntax tree ([`render`], through [`ast`]) -> text with `prettyplease`. The output depends on
+//! nothing but the spec text and the generator version: no paths, no timestamps, no hash-map
+//! order, no thread count.
+//!
+//! This file is the facade (the public types) and the driver; `function.rs` assembles one
+//! function, `module.rs` a module (with `math.rs`'s `math` module), `text.rs` its text.
 
 pub mod ast;
 pub mod doc;
+mod function;
 pub mod lanes;
 pub mod latex;
+mod math;
+mod module;
 pub mod plan;
 pub mod render;
+mod text;
 
 use std::collections::BTreeSet;
 
-use proc_macro2::{Ident, Span, TokenStream};
-use quote::{format_ident, quote, ToTokens};
-
-use quatspec_core::expand::{expand_entry, expand_with, Expanded};
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{Entry, EntryKind, Func, Spec, Type};
+use quatspec_core::model::{Func, Spec};
 
+pub use function::{generate_function, op_counts};
 pub use plan::OpCount;
 pub use quatspec_core::sha256::sha256_hex;
+pub use quatspec_core::{project_spec, SPEC_PATH};
 
 /// The generator's version, written into every header.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -45,10 +50,6 @@ impl Scalar {
             Scalar::F32 => "f32",
             Scalar::F64 => "f64",
         }
-    }
-
-    pub fn ident(self) -> Ident {
-        Ident::new(self.name(), Span::call_site())
     }
 }
 
@@ -89,336 +90,6 @@ pub struct Function {
     pub item: syn::Item,
     pub ops: OpCount,
     pub funcs: BTreeSet<Func>,
-}
-
-/// The Rust type of a value of type `ty` in `scalar`'s code.
-fn rust_type(ty: Type, scalar: Scalar) -> syn::Type {
-    let t = || ast::ty(scalar.name());
-    match ty {
-        Type::Scalar => t(),
-        Type::Bool => ast::ty("bool"),
-        Type::Vec3 | Type::Row3 => ast::ty_array(t(), 3),
-        Type::Quat => ast::ty_array(t(), 4),
-        Type::Mat3 => ast::ty_array(ast::ty_array(t(), 3), 3),
-        Type::Mat4 => ast::ty_array(ast::ty_array(t(), 4), 4),
-    }
-}
-
-/// `#[doc = " line"]` for each line (`///` comments).
-fn doc_attrs(lines: &[String]) -> Vec<syn::Attribute> {
-    lines
-        .iter()
-        .map(|l| {
-            if l.is_empty() {
-                ast::doc("")
-            } else {
-                ast::doc(&format!(" {l}"))
-            }
-        })
-        .collect()
-}
-
-fn layout_doc(layout: Layout) -> String {
-    format!(
-        "Layout `{}`: a quaternion is stored `{}` (index map {:?} into `(s, x, y, z)`); 4x4 \
-         matrices are row-major with rows and columns in that order; 3x3 matrices are row-major \
-         and act on column vectors.",
-        layout.name(),
-        layout.describe(),
-        layout.index_map()
-    )
-}
-
-fn entry_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String> {
-    let mut lines = Vec::new();
-    let row = e
-        .row
-        .map(|r| format!("Table row {r}"))
-        .unwrap_or_else(|| "Helper".into());
-    let mut doc = e.doc.iter();
-    match doc.next() {
-        Some(first) => lines.push(format!("{row}: {first}")),
-        None => lines.push(format!("{row}.")),
-    }
-    lines.extend(doc.cloned());
-    lines.push(String::new());
-    if !e.unit.is_empty() {
-        let names: Vec<String> = e
-            .unit
-            .iter()
-            .map(|&i| format!("`{}`", e.params[i].name))
-            .collect();
-        lines.push(format!("Assumes unit {}.", names.join(", ")));
-        lines.push(String::new());
-    }
-    lines.push(format!(
-        "Spec formula (`{}`, entry `{}`, line {}):",
-        spec.file, e.name, e.pos.line
-    ));
-    lines.push(String::new());
-    lines.push("```text".into());
-    lines.extend(e.formula.lines().map(|l| l.to_string()));
-    lines.push("```".into());
-    lines.push(String::new());
-    lines.push(layout_doc(layout));
-    lines.push(String::new());
-    lines.push(format!(
-        "Operations after CSE: {ops} (at a branch, the costlier arm, except for an `unlikely` one, which runs out of line; constants excluded)."
-    ));
-    lines
-}
-
-/// Generates one function from entry `idx` (with its checked variant, if it has one). With
-/// `lanes`, an `f32` function whose results are a lane form ([`lanes`]) also gets its SSE2
-/// body, used on x86-64. It runs on the caller's thread (its result holds syn's trees, which
-/// cannot cross threads): for specs near the spec's depth limits, call it from a thread with
-/// [`quatspec_core::stack::STACK`], as [`doc::conventions`] does.
-pub fn generate_function(
-    spec: &Spec,
-    idx: usize,
-    layout: Layout,
-    scalar: Scalar,
-    lanes: bool,
-) -> Vec<Function> {
-    function_from(
-        spec,
-        idx,
-        layout,
-        scalar,
-        lanes,
-        &EntryGraphs::of(spec, idx, layout),
-    )
-}
-
-/// An entry's expansions in one layout: its body and its checked variant's guard. They do not
-/// depend on the scalar type, so the two modules of a layout share them.
-struct EntryGraphs {
-    body: Expanded,
-    guard: Option<Expanded>,
-}
-
-impl EntryGraphs {
-    fn of(spec: &Spec, idx: usize, layout: Layout) -> EntryGraphs {
-        let e = &spec.entries[idx];
-        EntryGraphs {
-            body: expand_entry(spec, idx, layout),
-            guard: e
-                .checked
-                .as_ref()
-                .map(|c| expand_with(spec, idx, layout, &c.guard)),
-        }
-    }
-}
-
-/// [`generate_function`] from the entry's expansions.
-fn function_from(
-    spec: &Spec,
-    idx: usize,
-    layout: Layout,
-    scalar: Scalar,
-    lanes: bool,
-    graphs: &EntryGraphs,
-) -> Vec<Function> {
-    let e = &spec.entries[idx];
-    let x = &graphs.body;
-    let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
-    let lane_form = (lanes && scalar == Scalar::F32 && matches!(e.ret, Type::Quat | Type::Vec3))
-        .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
-        .flatten();
-    let params: Vec<(String, syn::Type)> = e
-        .params
-        .iter()
-        .map(|p| (p.name.clone(), rust_type(p.ty, scalar)))
-        .collect();
-    let ret = rust_type(e.ret, scalar);
-    let (ops, funcs) = (body.ops(), body.funcs());
-    let (stmts, result) = render::scalar::result(&body, e.ret, scalar);
-    let mut doc = entry_doc(spec, e, layout, ops);
-    let scalar_body = ast::block(stmts, result);
-    let fn_body = match lane_form {
-        None => scalar_body.stmts,
-        Some(form) => {
-            let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
-            doc.push(String::new());
-            doc.push(lops.doc(form.is_guarded(), e.ret == Type::Vec3));
-            let sse2_cfg = quote! { all(target_arch = "x86_64", target_feature = "sse2") };
-            let on = ast::attr_list("cfg", sse2_cfg.clone());
-            let off = ast::attr_list("cfg", quote! { not(#sse2_cfg) });
-            vec![
-                ast::expr_stmt(ast::block_expr(vec![on], sse2)),
-                ast::expr_stmt(ast::block_expr(vec![off], scalar_body.stmts)),
-            ]
-        }
-    };
-    let mut attrs = doc_attrs(&doc);
-    attrs.push(ast::attr("inline"));
-    attrs.extend(negated_comparison_allow(body.negated_comparison()));
-    let sig = ast::Signature {
-        public: true,
-        name: &e.name,
-        params: params.clone(),
-        ret: ret.clone(),
-    };
-    let mut out = vec![Function {
-        name: e.name.clone(),
-        item: ast::item_fn(attrs, sig, fn_body),
-        ops,
-        funcs,
-    }];
-    if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
-        let guard = plan::plan(&g.graph, &g.outputs, &e.params, layout, scalar);
-        let args: Vec<syn::Expr> = e.params.iter().map(|p| ast::var(&p.name)).collect();
-        let ops = guard.ops();
-        let lines = vec![
-            format!("Table row {}: `{}`, checked.", e.row.unwrap_or(0), e.name),
-            String::new(),
-            format!("`None` unless the guard holds: `{}`.", c.text),
-            String::new(),
-            layout_doc(layout),
-            String::new(),
-            format!(
-                "Operations of the guard after CSE: {ops}; then those of `{}`.",
-                e.name
-            ),
-        ];
-        let mut attrs = doc_attrs(&lines);
-        attrs.push(ast::attr("inline"));
-        attrs.extend(negated_comparison_allow(guard.negated_comparison()));
-        // The guard reads only some parameters; the call reads them all.
-        let (stmts, gexpr) = render::scalar::condition(&guard, scalar);
-        // if guard { Some(name(args..)) } else { None }
-        let some = ast::call(
-            ast::path(&["Some"]),
-            vec![ast::call(ast::var(&e.name), args)],
-        );
-        let value = ast::if_else(
-            gexpr,
-            ast::block(Vec::new(), some),
-            ast::block(Vec::new(), ast::path(&["None"])),
-        );
-        let sig = ast::Signature {
-            public: true,
-            name: &c.name,
-            params,
-            ret: ast::ty_generic("Option", ret),
-        };
-        out.push(Function {
-            name: c.name.clone(),
-            item: ast::item_fn(attrs, sig, ast::block(stmts, value).stmts),
-            ops,
-            funcs: guard.funcs(),
-        });
-    }
-    out
-}
-
-/// For a function whose code negates a comparison (`!(a >= b)`, true for NaN as well, as the
-/// spec means it): the allowance of clippy's lint against that form.
-fn negated_comparison_allow(negated: bool) -> Option<syn::Attribute> {
-    negated.then(|| ast::attr_list("allow", quote! { clippy::neg_cmp_op_on_partial_ord }))
-}
-
-/// The f32 arc cosine, an inline kernel evaluated in f64 (see the file's head).
-const F32_KERNELS: &str = include_str!("kernels_f32.rs");
-
-/// Whether generated code of this scalar type takes `f` from [`F32_KERNELS`].
-fn is_kernel(f: Func, scalar: Scalar) -> bool {
-    scalar == Scalar::F32 && f == Func::Acos
-}
-
-/// The items of [`F32_KERNELS`] that `funcs` need, and the module `fallback` with the std/libm
-/// function they call (the f64 square root).
-fn f32_kernels(funcs: &BTreeSet<Func>, backend: MathBackend) -> Vec<TokenStream> {
-    let names: BTreeSet<&str> = funcs
-        .iter()
-        .filter(|f| is_kernel(**f, Scalar::F32))
-        .map(|f| f.name())
-        .collect();
-    if names.is_empty() {
-        return Vec::new();
-    }
-    let file = match syn::parse_file(F32_KERNELS) {
-        Ok(file) => file,
-        Err(e) => {
-            let msg = format!("quatspec-codegen: kernels_f32.rs does not parse: {e}");
-            return vec![quote! { compile_error!(#msg); }];
-        }
-    };
-    let mut items: Vec<TokenStream> = file
-        .items
-        .into_iter()
-        .filter(|item| {
-            matches!(item, syn::Item::Fn(f) if names.contains(f.sig.ident.to_string().as_str()))
-        })
-        .map(|item| item.into_token_stream())
-        .collect();
-    let sqrt = math_fn(Func::Sqrt, Scalar::F64, backend);
-    items.push(quote! {
-        /// What the kernels call.
-        mod fallback {
-            #sqrt
-        }
-    });
-    items
-}
-
-/// The std/libm function `f` of `scalar`.
-fn math_fn(f: Func, scalar: Scalar, backend: MathBackend) -> TokenStream {
-    let t = scalar.ident();
-    let name = format_ident!("{}", f.name());
-    let std_body = match f {
-        Func::Sqrt => quote! { x.sqrt() },
-        Func::Sin => quote! { x.sin() },
-        Func::Cos => quote! { x.cos() },
-        Func::Exp => quote! { x.exp() },
-        Func::Ln => quote! { x.ln() },
-        Func::Abs => quote! { x.abs() },
-        Func::Acos => quote! { x.acos() },
-        Func::Atan => quote! { x.atan() },
-        Func::Atan2 => quote! { x.atan2(y) },
-        Func::Powf => quote! { x.powf(y) },
-        Func::Min => quote! { x.min(y) },
-        Func::Max => quote! { x.max(y) },
-    };
-    let libm_name = {
-        let base = match f {
-            Func::Sqrt => "sqrt",
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Exp => "exp",
-            Func::Ln => "log",
-            Func::Abs => "fabs",
-            Func::Acos => "acos",
-            Func::Atan => "atan",
-            Func::Atan2 => "atan2",
-            Func::Powf => "pow",
-            Func::Min => "fmin",
-            Func::Max => "fmax",
-        };
-        match scalar {
-            Scalar::F64 => format_ident!("{}", base),
-            Scalar::F32 => format_ident!("{}f", base),
-        }
-    };
-    let (sig, libm_args) = if f.arity() == 2 {
-        (quote! { (x: #t, y: #t) -> #t }, quote! { (x, y) })
-    } else {
-        (quote! { (x: #t) -> #t }, quote! { (x) })
-    };
-    match backend {
-        MathBackend::Std => quote! {
-            #[inline(always)]
-            pub fn #name #sig { #std_body }
-        },
-        MathBackend::CrateFeatures => quote! {
-            #[cfg(feature = "std")]
-            #[inline(always)]
-            pub fn #name #sig { #std_body }
-            #[cfg(not(feature = "std"))]
-            #[inline(always)]
-            pub fn #name #sig { libm::#libm_name #libm_args }
-        },
-    }
 }
 
 /// The functions of one layout and scalar type, as a module body.
@@ -472,160 +143,13 @@ fn module_from(
     backend: MathBackend,
     selection: &Selection,
     provenance: &Provenance,
-    graphs: &mut Vec<Option<EntryGraphs>>,
+    graphs: &mut Vec<Option<function::EntryGraphs>>,
 ) -> Module {
-    let (file, summary) = module_tree(spec, layout, scalar, backend, selection, graphs);
-    let body = prettyplease::unparse(&file);
-    let header = format!(
-        "// @generated by quatspec-codegen {VERSION} from {spec_file}. Do not edit by hand: edit the spec.\n\
-         // spec sha256: {hash}\n\
-         // layout: {layout} {map}, scalar: {scalar}\n\
-         // regenerate: {command}\n\n",
-        spec_file = provenance.spec_file,
-        hash = sha256_hex(spec.source.as_bytes()),
-        layout = layout.name(),
-        map = layout.describe(),
-        scalar = scalar.name(),
-        command = provenance.command,
-    );
+    let (file, functions) = module::tree(spec, layout, scalar, backend, selection, graphs);
     Module {
-        text: header + &body,
-        functions: summary,
+        text: text::module_text(spec, layout, scalar, provenance, &file),
+        functions,
     }
-}
-
-/// The syntax tree of a module's body ([`module_from`]), and its functions' operation counts.
-fn module_tree(
-    spec: &Spec,
-    layout: Layout,
-    scalar: Scalar,
-    backend: MathBackend,
-    selection: &Selection,
-    graphs: &mut Vec<Option<EntryGraphs>>,
-) -> (syn::File, Vec<(String, OpCount)>) {
-    graphs.resize_with(spec.entries.len(), || None);
-    let mut funcs: BTreeSet<Func> = BTreeSet::new();
-    let mut items: Vec<syn::Item> = Vec::new();
-    let mut table_items: Vec<syn::Item> = Vec::new();
-    let mut table_funcs = false;
-    let mut summary = Vec::new();
-    for (i, e) in spec.entries.iter().enumerate() {
-        let wanted = match e.kind {
-            EntryKind::Public => selection.functions.as_ref().is_none_or(|names| {
-                names
-                    .iter()
-                    .any(|n| *n == e.name || e.checked.as_ref().is_some_and(|c| c.name == *n))
-            }),
-            EntryKind::Literal => selection.table,
-            _ => false,
-        };
-        if !wanted {
-            continue;
-        }
-        let entry_graphs = graphs[i].get_or_insert_with(|| EntryGraphs::of(spec, i, layout));
-        for f in function_from(
-            spec,
-            i,
-            layout,
-            scalar,
-            !selection.scalar_only,
-            entry_graphs,
-        ) {
-            // A checked variant only when it is selected; its base always comes with it.
-            let variant_unwanted = e.kind == EntryKind::Public
-                && f.name != e.name
-                && selection
-                    .functions
-                    .as_ref()
-                    .is_some_and(|names| !names.contains(&f.name));
-            if variant_unwanted {
-                continue;
-            }
-            funcs.extend(f.funcs.iter().copied());
-            summary.push((f.name.clone(), f.ops));
-            if e.kind == EntryKind::Literal {
-                table_funcs |= !f.funcs.is_empty();
-                table_items.push(f.item);
-            } else {
-                items.push(f.item);
-            }
-        }
-    }
-    let mut math_fns: Vec<TokenStream> = funcs
-        .iter()
-        .filter(|f| !is_kernel(**f, scalar))
-        .map(|f| math_fn(*f, scalar, backend))
-        .collect();
-    let kernels = if scalar == Scalar::F32 {
-        f32_kernels(&funcs, backend)
-    } else {
-        Vec::new()
-    };
-    let kernel_names: Vec<&str> = funcs
-        .iter()
-        .filter(|f| is_kernel(**f, scalar))
-        .map(|f| f.name())
-        .collect();
-    let kernel_doc = if kernel_names.is_empty() {
-        String::new()
-    } else {
-        format!(
-            " {} from inline kernels (`codegen/src/kernels_f32.rs`).",
-            kernel_names.join(", ")
-        )
-    };
-    math_fns.extend(kernels);
-    let mut file_items: Vec<syn::Item> = Vec::new();
-    if !math_fns.is_empty() {
-        let math_doc = match backend {
-            MathBackend::CrateFeatures => {
-                format!(" Float functions of generated code, from `std` or `libm`.{kernel_doc}")
-            }
-            MathBackend::Std => {
-                format!(
-                    " Float functions of generated code, from the standard library.{kernel_doc}"
-                )
-            }
-        };
-        file_items.push(item_of(quote! {
-            #[doc = #math_doc]
-            mod math {
-                #(#math_fns)*
-            }
-        }));
-    }
-    file_items.extend(items);
-    if !table_items.is_empty() {
-        let use_math = if table_funcs {
-            quote! { use super::math; }
-        } else {
-            quote! {}
-        };
-        let mut table = item_of(quote! {
-            /// The table's formulas exactly as written, for the audit: they fail where the table
-            /// fails (division by zero at the identity, half turns, ω = 0). Use the functions of
-            /// the parent module instead.
-            pub mod table {
-                #use_math
-            }
-        });
-        if let syn::Item::Mod(syn::ItemMod {
-            content: Some((_, content)),
-            ..
-        }) = &mut table
-        {
-            content.extend(table_items);
-        }
-        file_items.push(table);
-    }
-    // The functions are syn's trees already (`ast`): only the small parts around them were
-    // parsed from tokens.
-    let file = syn::File {
-        shebang: None,
-        attrs: Vec::new(),
-        items: file_items,
-    };
-    (file, summary)
 }
 
 /// The file name of the crate module for a layout and scalar type (`sv_f64.rs`).
@@ -685,12 +209,6 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
     })
 }
 
-pub use quatspec_core::{project_spec, SPEC_PATH};
-
-fn item_of(tokens: TokenStream) -> syn::Item {
-    syn::parse2(tokens).unwrap_or_else(|e| panic!("{e}"))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -736,7 +254,7 @@ mod tests {
         for layout in Layout::ALL {
             for scalar in Scalar::ALL {
                 let backend = MathBackend::CrateFeatures;
-                let (file, _) = module_tree(&spec, layout, scalar, backend, &sel, &mut Vec::new());
+                let (file, _) = module::tree(&spec, layout, scalar, backend, &sel, &mut Vec::new());
                 let text = prettyplease::unparse(&file);
                 let parsed = syn::parse_file(&text).unwrap_or_else(|e| panic!("{e}"));
                 assert_eq!(parsed.items.len(), file.items.len());

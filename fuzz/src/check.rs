@@ -1,7 +1,8 @@
 //! The property the spec fuzzer checks, shared with the corpus test in
 //! `codegen/tests/fuzz_corpus.rs`: any bytes either give a spec error whose position lies in the
-//! file and whose message says something, or a spec whose four generated modules parse as Rust
-//! and contain no `compile_error!`. A panic anywhere is a failure too.
+//! file and whose message says something, or a spec whose four generated modules parse as Rust.
+//! A panic anywhere is a failure too: the generator panics where it finds itself inconsistent
+//! (it writes no `compile_error!` into the code).
 
 use quatspec_codegen::{generate_module, MathBackend, Provenance, Scalar, Selection};
 use quatspec_core::Layout;
@@ -42,13 +43,6 @@ pub fn check(bytes: &[u8]) -> Result<(), String> {
                 &selection,
                 &provenance,
             );
-            if m.text.contains("compile_error!") {
-                return Err(format!(
-                    "{}/{}: generated code holds compile_error!",
-                    layout.name(),
-                    scalar.name()
-                ));
-            }
             if let Err(e) = syn::parse_file(&m.text) {
                 return Err(format!(
                     "{}/{}: generated code does not parse: {e}",

@@ -146,7 +146,7 @@ impl LaneForm {
             ast::attr("cold"),
             ast::attr_list("inline", quote! { never }),
         ];
-        attrs.extend(crate::negated_comparison_allow(cold.negated_comparison()));
+        attrs.extend(render::negated_comparison_allow(cold.negated_comparison()));
         if params.len() > 7 {
             attrs.push(ast::attr_list(
                 "allow",
@@ -159,7 +159,7 @@ impl LaneForm {
             name: "cold_arm",
             params: params
                 .iter()
-                .map(|p| (p.name.clone(), crate::rust_type(p.ty, Scalar::F32)))
+                .map(|p| (p.name.clone(), render::rust_type(p.ty, Scalar::F32)))
                 .collect(),
             ret: ast::ty_tuple(vec![ast::ty("f32"); 4]),
         };

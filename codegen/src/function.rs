@@ -1,0 +1,246 @@
+//! Function assembly: a generated function's signature, rustdoc lines and body (with its SSE2
+//! form, if it has one), and its checked `try_` variant.
+
+use quote::quote;
+
+use quatspec_core::expand::{expand_entry, expand_with, Expanded};
+use quatspec_core::layout::Layout;
+use quatspec_core::model::{Entry, Spec, Type};
+
+use crate::render::{self, negated_comparison_allow, rust_type};
+use crate::{ast, lanes, plan, Function, OpCount, Scalar};
+
+/// `#[doc = " line"]` for each line (`///` comments).
+fn doc_attrs(lines: &[String]) -> Vec<syn::Attribute> {
+    lines
+        .iter()
+        .map(|l| {
+            if l.is_empty() {
+                ast::doc("")
+            } else {
+                ast::doc(&format!(" {l}"))
+            }
+        })
+        .collect()
+}
+
+fn layout_doc(layout: Layout) -> String {
+    format!(
+        "Layout `{}`: a quaternion is stored `{}` (index map {:?} into `(s, x, y, z)`); 4x4 \
+         matrices are row-major with rows and columns in that order; 3x3 matrices are row-major \
+         and act on column vectors.",
+        layout.name(),
+        layout.describe(),
+        layout.index_map()
+    )
+}
+
+fn entry_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String> {
+    let mut lines = Vec::new();
+    let row = e
+        .row
+        .map(|r| format!("Table row {r}"))
+        .unwrap_or_else(|| "Helper".into());
+    let mut doc = e.doc.iter();
+    match doc.next() {
+        Some(first) => lines.push(format!("{row}: {first}")),
+        None => lines.push(format!("{row}.")),
+    }
+    lines.extend(doc.cloned());
+    lines.push(String::new());
+    if !e.unit.is_empty() {
+        let names: Vec<String> = e
+            .unit
+            .iter()
+            .map(|&i| format!("`{}`", e.params[i].name))
+            .collect();
+        lines.push(format!("Assumes unit {}.", names.join(", ")));
+        lines.push(String::new());
+    }
+    lines.push(format!(
+        "Spec formula (`{}`, entry `{}`, line {}):",
+        spec.file, e.name, e.pos.line
+    ));
+    lines.push(String::new());
+    lines.push("```text".into());
+    lines.extend(e.formula.lines().map(|l| l.to_string()));
+    lines.push("```".into());
+    lines.push(String::new());
+    lines.push(layout_doc(layout));
+    lines.push(String::new());
+    lines.push(format!(
+        "Operations after CSE: {ops} (at a branch, the costlier arm, except for an `unlikely` one, which runs out of line; constants excluded)."
+    ));
+    lines
+}
+
+/// Generates one function from entry `idx` (with its checked variant, if it has one). With
+/// `lanes`, an `f32` function whose results are a lane form ([`lanes`]) also gets its SSE2
+/// body, used on x86-64. It runs on the caller's thread (its result holds syn's trees, which
+/// cannot cross threads): for specs near the spec's depth limits, call it from a thread with
+/// [`quatspec_core::stack::STACK`], as [`crate::doc::conventions`] does.
+pub fn generate_function(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    scalar: Scalar,
+    lanes: bool,
+) -> Vec<Function> {
+    function_from(
+        spec,
+        idx,
+        layout,
+        scalar,
+        lanes,
+        &EntryGraphs::of(spec, idx, layout),
+    )
+}
+
+/// An entry's expansions in one layout: its body and its checked variant's guard. They do not
+/// depend on the scalar type, so the two modules of a layout share them.
+pub(crate) struct EntryGraphs {
+    body: Expanded,
+    guard: Option<Expanded>,
+}
+
+impl EntryGraphs {
+    pub(crate) fn of(spec: &Spec, idx: usize, layout: Layout) -> EntryGraphs {
+        let e = &spec.entries[idx];
+        EntryGraphs {
+            body: expand_entry(spec, idx, layout),
+            guard: e
+                .checked
+                .as_ref()
+                .map(|c| expand_with(spec, idx, layout, &c.guard)),
+        }
+    }
+}
+
+/// [`generate_function`] from the entry's expansions.
+pub(crate) fn function_from(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    scalar: Scalar,
+    lanes: bool,
+    graphs: &EntryGraphs,
+) -> Vec<Function> {
+    let e = &spec.entries[idx];
+    let x = &graphs.body;
+    let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
+    let lane_form = (lanes && scalar == Scalar::F32 && matches!(e.ret, Type::Quat | Type::Vec3))
+        .then(|| lanes::recognize(&x.graph, &x.outputs, &e.params))
+        .flatten();
+    let ops = body.ops();
+    let (stmts, result) = render::scalar::result(&body, e.ret, scalar);
+    let mut doc = entry_doc(spec, e, layout, ops);
+    let scalar_body = ast::block(stmts, result);
+    let fn_body = match lane_form {
+        None => scalar_body.stmts,
+        Some(form) => {
+            let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
+            doc.push(String::new());
+            doc.push(lops.doc(form.is_guarded(), e.ret == Type::Vec3));
+            let sse2_cfg = quote! { all(target_arch = "x86_64", target_feature = "sse2") };
+            let on = ast::attr_list("cfg", sse2_cfg.clone());
+            let off = ast::attr_list("cfg", quote! { not(#sse2_cfg) });
+            vec![
+                ast::expr_stmt(ast::block_expr(vec![on], sse2)),
+                ast::expr_stmt(ast::block_expr(vec![off], scalar_body.stmts)),
+            ]
+        }
+    };
+    let ret = rust_type(e.ret, scalar);
+    let mut out = vec![Function {
+        name: e.name.clone(),
+        item: item(
+            &doc,
+            &body,
+            signature(e, &e.name, ret.clone(), scalar),
+            fn_body,
+        ),
+        ops,
+        funcs: body.funcs(),
+    }];
+    if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
+        let guard = plan::plan(&g.graph, &g.outputs, &e.params, layout, scalar);
+        let ops = guard.ops();
+        let doc = vec![
+            format!("Table row {}: `{}`, checked.", e.row.unwrap_or(0), e.name),
+            String::new(),
+            format!("`None` unless the guard holds: `{}`.", c.text),
+            String::new(),
+            layout_doc(layout),
+            String::new(),
+            format!(
+                "Operations of the guard after CSE: {ops}; then those of `{}`.",
+                e.name
+            ),
+        ];
+        // The guard reads only some parameters; the call reads them all.
+        let (stmts, cond) = render::scalar::condition(&guard, scalar);
+        // if guard { Some(name(args..)) } else { None }
+        let args = e.params.iter().map(|p| ast::var(&p.name)).collect();
+        let call = ast::call(ast::var(&e.name), args);
+        let value = ast::if_else(
+            cond,
+            ast::block(Vec::new(), ast::call(ast::path(&["Some"]), vec![call])),
+            ast::block(Vec::new(), ast::path(&["None"])),
+        );
+        let sig = signature(e, &c.name, ast::ty_generic("Option", ret), scalar);
+        out.push(Function {
+            name: c.name.clone(),
+            item: item(&doc, &guard, sig, ast::block(stmts, value).stmts),
+            ops,
+            funcs: guard.funcs(),
+        });
+    }
+    out
+}
+
+/// `pub fn name(params..) -> ret` for the parameters of entry `e`.
+fn signature<'a>(e: &Entry, name: &'a str, ret: syn::Type, scalar: Scalar) -> ast::Signature<'a> {
+    ast::Signature {
+        public: true,
+        name,
+        params: e
+            .params
+            .iter()
+            .map(|p| (p.name.clone(), rust_type(p.ty, scalar)))
+            .collect(),
+        ret,
+    }
+}
+
+/// The public function `sig` with the rustdoc lines `doc` and the body `stmts`, computing
+/// `plan`: `#[inline]`, and the allowance of a negated comparison where the plan has one.
+fn item(
+    doc: &[String],
+    plan: &plan::Plan,
+    sig: ast::Signature,
+    stmts: Vec<syn::Stmt>,
+) -> syn::Item {
+    let mut attrs = doc_attrs(doc);
+    attrs.push(ast::attr("inline"));
+    attrs.extend(negated_comparison_allow(plan.negated_comparison()));
+    ast::item_fn(attrs, sig, stmts)
+}
+
+/// The operation counts of entry `idx`'s function and of its checked variant, if it has one:
+/// from their plans, without writing their code. Like [`generate_function`], it recurses as
+/// deep as the spec nests.
+pub fn op_counts(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    scalar: Scalar,
+) -> Vec<(String, OpCount)> {
+    let e = &spec.entries[idx];
+    let graphs = EntryGraphs::of(spec, idx, layout);
+    let ops = |x: &Expanded| plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar).ops();
+    let mut out = vec![(e.name.clone(), ops(&graphs.body))];
+    if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
+        out.push((c.name.clone(), ops(g)));
+    }
+    out
+}

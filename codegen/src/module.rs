@@ -1,0 +1,93 @@
+//! Module assembly: the entries a module holds ([`Selection`]), in order, with the `math`
+//! module they call and the `table` module of literal forms.
+
+use std::collections::BTreeSet;
+
+use quatspec_core::layout::Layout;
+use quatspec_core::model::{EntryKind, Func, Spec};
+
+use crate::function::{function_from, EntryGraphs};
+use crate::{ast, math, MathBackend, OpCount, Scalar, Selection};
+
+/// The syntax tree of a module's body, and its functions' operation counts, with the
+/// expansions of the layout's entries by index (`graphs`), filled as they are first needed.
+pub(crate) fn tree(
+    spec: &Spec,
+    layout: Layout,
+    scalar: Scalar,
+    backend: MathBackend,
+    selection: &Selection,
+    graphs: &mut Vec<Option<EntryGraphs>>,
+) -> (syn::File, Vec<(String, OpCount)>) {
+    graphs.resize_with(spec.entries.len(), || None);
+    let mut funcs: BTreeSet<Func> = BTreeSet::new();
+    let mut items: Vec<syn::Item> = Vec::new();
+    let mut table_items: Vec<syn::Item> = Vec::new();
+    let mut table_funcs = false;
+    let mut summary = Vec::new();
+    for (i, e) in spec.entries.iter().enumerate() {
+        let wanted = match e.kind {
+            EntryKind::Public => selection.functions.as_ref().is_none_or(|names| {
+                names
+                    .iter()
+                    .any(|n| *n == e.name || e.checked.as_ref().is_some_and(|c| c.name == *n))
+            }),
+            EntryKind::Literal => selection.table,
+            _ => false,
+        };
+        if !wanted {
+            continue;
+        }
+        let entry_graphs = graphs[i].get_or_insert_with(|| EntryGraphs::of(spec, i, layout));
+        for f in function_from(
+            spec,
+            i,
+            layout,
+            scalar,
+            !selection.scalar_only,
+            entry_graphs,
+        ) {
+            // A checked variant only when it is selected; its base always comes with it.
+            let variant_unwanted = e.kind == EntryKind::Public
+                && f.name != e.name
+                && selection
+                    .functions
+                    .as_ref()
+                    .is_some_and(|names| !names.contains(&f.name));
+            if variant_unwanted {
+                continue;
+            }
+            funcs.extend(f.funcs.iter().copied());
+            summary.push((f.name.clone(), f.ops));
+            if e.kind == EntryKind::Literal {
+                table_funcs |= !f.funcs.is_empty();
+                table_items.push(f.item);
+            } else {
+                items.push(f.item);
+            }
+        }
+    }
+    let mut file_items: Vec<syn::Item> =
+        math::module(&funcs, scalar, backend).into_iter().collect();
+    file_items.extend(items);
+    if !table_items.is_empty() {
+        let doc = [
+            " The table's formulas exactly as written, for the audit: they fail where the table",
+            " fails (division by zero at the identity, half turns, ω = 0). Use the functions of",
+            " the parent module instead.",
+        ];
+        let mut content = Vec::new();
+        if table_funcs {
+            content.push(ast::item_use(&["super", "math"], false));
+        }
+        content.extend(table_items);
+        let doc = doc.iter().map(|l| ast::doc(l)).collect();
+        file_items.push(ast::item_mod(doc, true, "table", content));
+    }
+    let file = syn::File {
+        shebang: None,
+        attrs: Vec::new(),
+        items: file_items,
+    };
+    (file, summary)
+}
