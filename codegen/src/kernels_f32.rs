@@ -1,14 +1,14 @@
 // The f32 arc cosine of generated code: an inline kernel evaluated in f64, so that the one
 // rounding to f32 at the end dominates its error. The generator copies it into the `math`
 // module of every f32 module that calls acos, next to a `fallback` module with the f64 square
-// root of std or libm (`f32_kernels` in lib.rs). `cargo test -p quatspec-codegen --test
+// root of std or libm (`f32_kernels` in math.rs). `cargo test -p quatspec-codegen --test
 // kernels` checks it against the f64 acos of std on a sample of the f32 in [-1, 1];
 // `cargo test --release -p quatspec-codegen --test kernels -- --ignored` on every one of them.
 //
 // Why a kernel: glibc's acosf branches on |x| < 1/2 (a branch that random inputs mispredict half
 // of the time) and its long dependency chain delays everything after it; in slerp_shortest the
-// acos is most of the time (BENCHMARKS.md, change 20). This one has no branch, and its square
-// root runs beside its polynomial instead of before it.
+// acos is most of the time. This one has no branch, and its square root runs beside its
+// polynomial instead of before it.
 //
 // Error: 0.5 ulp (the rounding to f32) plus the f64 part, under 2^-31 relative (P's fit
 // 3.9e-10, 2^-31.3, relative to g; the f64 roundings of 1 - |x|, the square root, the

@@ -160,9 +160,9 @@ pub fn module_file_name(layout: Layout, scalar: Scalar) -> String {
 /// All four modules of the `quatspec` crate, as (file name, text), in a fixed order.
 ///
 /// Each layout's two modules are generated on a thread of their own (with
-/// [`quatspec_core::stack::STACK`]), from expansions they share; the layouts share nothing. The text does not depend on the threads: each module is
-/// generated as it would be alone, and the results are put in the order of [`Layout::ALL`]
-/// and [`Scalar::ALL`].
+/// [`quatspec_core::stack::STACK`]), from expansions they share; the layouts share nothing.
+/// The text does not depend on the threads: each module is generated as it would be alone,
+/// and the results are put in the order of [`Layout::ALL`] and [`Scalar::ALL`].
 pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
     let prov = Provenance::crate_build();
     let sel = Selection {
@@ -242,8 +242,8 @@ mod tests {
 
     #[test]
     fn the_printed_text_parses_back_to_the_tree_it_was_printed_from() {
-        // The function bodies are syn's trees built by the emitter (`ast`), not parsed from
-        // text: a parenthesis it failed to put in would print as code that means something
+        // The function bodies are syn's trees built by the renderers (`ast`), not parsed from
+        // text: a parenthesis they failed to put in would print as code that means something
         // else. The text parsed again must give the same tree.
         let spec = project_spec().unwrap_or_else(|e| panic!("{e}"));
         let sel = Selection {

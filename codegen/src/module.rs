@@ -4,7 +4,7 @@
 use std::collections::BTreeSet;
 
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{EntryKind, Func, Spec};
+use quatspec_core::model::{Entry, EntryKind, Func, Spec};
 
 use crate::function::{function_from, EntryGraphs};
 use crate::{ast, math, MathBackend, OpCount, Scalar, Selection};
@@ -26,16 +26,7 @@ pub(crate) fn tree(
     let mut table_funcs = false;
     let mut summary = Vec::new();
     for (i, e) in spec.entries.iter().enumerate() {
-        let wanted = match e.kind {
-            EntryKind::Public => selection.functions.as_ref().is_none_or(|names| {
-                names
-                    .iter()
-                    .any(|n| *n == e.name || e.checked.as_ref().is_some_and(|c| c.name == *n))
-            }),
-            EntryKind::Literal => selection.table,
-            _ => false,
-        };
-        if !wanted {
+        if !selection.holds(e) {
             continue;
         }
         let entry_graphs = graphs[i].get_or_insert_with(|| EntryGraphs::of(spec, i, layout));
@@ -47,14 +38,7 @@ pub(crate) fn tree(
             !selection.scalar_only,
             entry_graphs,
         ) {
-            // A checked variant only when it is selected; its base always comes with it.
-            let variant_unwanted = e.kind == EntryKind::Public
-                && f.name != e.name
-                && selection
-                    .functions
-                    .as_ref()
-                    .is_some_and(|names| !names.contains(&f.name));
-            if variant_unwanted {
+            if e.kind == EntryKind::Public && f.name != e.name && !selection.names(&f.name) {
                 continue;
             }
             funcs.extend(f.funcs.iter().copied());
@@ -90,4 +74,26 @@ pub(crate) fn tree(
         items: file_items,
     };
     (file, summary)
+}
+
+impl Selection {
+    /// Whether the module holds entry `e`'s function: a public entry's where its name or its
+    /// checked variant's is selected, a literal form's where the table is.
+    fn holds(&self, e: &Entry) -> bool {
+        match e.kind {
+            EntryKind::Public => {
+                self.names(&e.name) || e.checked.as_ref().is_some_and(|c| self.names(&c.name))
+            }
+            EntryKind::Literal => self.table,
+            _ => false,
+        }
+    }
+
+    /// Whether the function `name` is selected (all are, without a list). A checked variant
+    /// comes only when it is selected; its base always comes with it.
+    fn names(&self, name: &str) -> bool {
+        self.functions
+            .as_ref()
+            .is_none_or(|names| names.iter().any(|n| n == name))
+    }
 }

@@ -295,3 +295,45 @@ impl<'g> Planner<'g> {
         self.names.contains_key(&id) || self.g.node(id).is_leaf()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quatspec_core::model::CmpOp;
+    use quatspec_core::rational::Rational;
+
+    #[test]
+    #[should_panic(expected = "which the function has not unpacked")]
+    fn an_input_of_no_parameter_is_a_loud_bug() {
+        // A graph that reads parameter 0 of a function without parameters: the plan cannot
+        // name the component, and says so instead of writing a NaN in its place.
+        let mut g = Graph::new();
+        let x = g.input(0, 0);
+        plan(&g, &[x], &[], Layout::Sv, Scalar::F64);
+    }
+
+    #[test]
+    fn counts_and_calls_come_from_the_plan() {
+        // sqrt(x) * sqrt(x) + 1 > 0: the square root once (bound by name), a product, a sum
+        // and a comparison; the constant 1 costs nothing.
+        let mut g = Graph::new();
+        let x = g.input(0, 0);
+        let r = g.call(Func::Sqrt, vec![x]);
+        let p = g.mul(r, r);
+        let one = g.constant(Rational::new(1, 1).unwrap());
+        let s = g.add(p, one);
+        let zero = g.constant(Rational::new(0, 1).unwrap());
+        let c = g.cmp(CmpOp::Gt, s, zero);
+        let params = [Param {
+            name: "x".into(),
+            ty: Type::Scalar,
+            pos: Default::default(),
+        }];
+        let p = plan(&g, &[c], &params, Layout::Sv, Scalar::F64);
+        let ops = p.ops();
+        assert_eq!((ops.call, ops.mul, ops.add, ops.cmp), (1, 1, 1, 1));
+        assert_eq!(p.funcs().into_iter().collect::<Vec<_>>(), vec![Func::Sqrt]);
+        assert!(matches!(p.body.stmts.as_slice(), [PStmt::Let { .. }]));
+        assert!(p.reads("t0") && !p.negated_comparison());
+    }
+}

@@ -11,13 +11,13 @@ impl Planner<'_> {
     /// `x > lo && x < hi` (either comparison written either way round, in either order) for a
     /// non-constant x and constants 0 <= lo < hi < ∞ of the scalar type: `(x, lo, hi)`.
     ///
-    /// For such bounds the test is one unsigned comparison of the bits ([`PExpr::InRange`](super::PExpr::InRange)), where
-    /// two float comparisons take two comparisons and two jumps. Non-negative floats order as
-    /// their bits do, and every other x (negative, -0, NaN of either sign) has bits outside the
-    /// range: at least 0x8000_0000 (sign set) or above those of ∞. The bounds are taken at the
-    /// values the code computes (`Constants`): lo is +0 or positive, hi finite and at
-    /// least two floats above lo (so that hi's bits less lo's, less one, is at least 1, and no
-    /// subtraction of the test wraps).
+    /// For such bounds the test is one unsigned comparison of the bits (`PExpr::InRange`),
+    /// where two float comparisons take two comparisons and two jumps. Non-negative floats
+    /// order as their bits do, and every other x (negative, -0, NaN of either sign) has bits
+    /// outside the range: at least 0x8000_0000 (sign set) or above those of ∞. The bounds are
+    /// taken at the values the code computes (`Constants`): lo is +0 or positive, hi finite
+    /// and at least two floats above lo (so that hi's bits less lo's, less one, is at least 1,
+    /// and no subtraction of the test wraps).
     pub(super) fn open_range(&self, id: Id) -> Option<(Id, Id, Id)> {
         let Node::And(a, b) = self.g.node(id) else {
             return None;

@@ -165,8 +165,9 @@ impl Planner<'_> {
         // user's, and equal levels keep their order). Every float register is caller-saved,
         // so the compiler keeps the code on each side of a call where it is written: the
         // n + z of from_rotation_vector's sin(n/2)/(n + z), written inside the expression
-        // after the sincos, was added after it, on the way to the division. The operands of a node at a higher level than theirs are bound by name, so
-        // that they are computed before the call instead of inside the expression after it.
+        // after the sincos, was added after it, on the way to the division. The operands of a
+        // node at a higher level than theirs are bound by name, so that they are computed
+        // before the call instead of inside the expression after it.
         let mut levels: FastMap<Id, u32> = FastMap::default();
         let mut calling: FastSet<Id> = FastSet::default();
         for &id in &topo {
