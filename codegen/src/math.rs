@@ -60,9 +60,7 @@ fn f32_kernels(names: &[&str], backend: MathBackend) -> Vec<Item> {
     let mut items: Vec<Item> = file
         .items
         .into_iter()
-        .filter(
-            |item| matches!(item, Item::Fn(f) if names.contains(&f.sig.ident.to_string().as_str())),
-        )
+        .filter(|item| matches!(item, Item::Fn(f) if names.iter().any(|n| f.sig.ident == n)))
         .collect();
     let sqrt = math_fn(Func::Sqrt, Scalar::F64, backend);
     let doc = vec![ast::doc(" What the kernels call.")];

@@ -142,10 +142,7 @@ impl LaneForm {
         let v = w.tree(&self.tree, [false; 4]);
         stmts.append(&mut w.stmts);
         let cold = plan::plan(g, &guard.then, params, layout, Scalar::F32);
-        let mut attrs = vec![
-            ast::attr("cold"),
-            ast::attr_list("inline", quote! { never }),
-        ];
+        let mut attrs = render::out_of_line();
         attrs.extend(render::negated_comparison_allow(cold.negated_comparison()));
         if params.len() > 7 {
             attrs.push(ast::attr_list(

@@ -24,6 +24,15 @@ pub fn rust_type(ty: Type, scalar: Scalar) -> syn::Type {
     }
 }
 
+/// `#[cold]` and `#[inline(never)]`: a function out of the hot path, which the compiler does not
+/// merge back into it.
+pub fn out_of_line() -> Vec<syn::Attribute> {
+    vec![
+        ast::attr("cold"),
+        ast::attr_list("inline", quote! { never }),
+    ]
+}
+
 /// For a function whose code negates a comparison (`!(a >= b)`, true for NaN as well, as the
 /// spec means it): the allowance of clippy's lint against that form.
 pub fn negated_comparison_allow(negated: bool) -> Option<syn::Attribute> {

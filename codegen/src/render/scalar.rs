@@ -294,11 +294,11 @@ impl Renderer {
         } else {
             ast::ty_tuple(results)
         };
-        let attrs = vec![
-            ast::attr("cold"),
-            ast::attr_list("inline", quote! { never }),
-            ast::attr_list("allow", quote! { clippy::too_many_arguments }),
-        ];
+        let mut attrs = super::out_of_line();
+        attrs.push(ast::attr_list(
+            "allow",
+            quote! { clippy::too_many_arguments },
+        ));
         let sig = ast::Signature {
             public: false,
             name: &cold.name,
