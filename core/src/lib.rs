@@ -14,6 +14,7 @@ pub mod layout;
 pub mod model;
 pub mod parse;
 pub mod rational;
+pub mod report;
 pub mod sha256;
 pub mod stack;
 pub mod table;

@@ -44,7 +44,7 @@ use proptest::strategy::{BoxedStrategy, ValueTree};
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use quatspec_core::{Layout, Type};
 
-use crate::{Check, Counterexample, Options, Status};
+use crate::{Check, Counterexample, Input, Options, Scalar, Status};
 
 /// A quaternion `[T; 4]` in a module's storage order, held in `f64` (exactly the T value).
 pub type Q = [f64; 4];
@@ -60,13 +60,13 @@ const SQRT3: f64 = 1.732_050_807_568_877_2;
 // ---------------------------------------------------------------------------------------------
 // The generated modules behind one interface
 
-/// A scalar type of the generated code.
-trait Scalar: Copy {
+/// A float type of the generated code.
+trait Float: Copy {
     fn from64(x: f64) -> Self;
     fn to64(self) -> f64;
 }
 
-impl Scalar for f32 {
+impl Float for f32 {
     fn from64(x: f64) -> f32 {
         x as f32
     }
@@ -75,7 +75,7 @@ impl Scalar for f32 {
     }
 }
 
-impl Scalar for f64 {
+impl Float for f64 {
     fn from64(x: f64) -> f64 {
         x
     }
@@ -84,23 +84,23 @@ impl Scalar for f64 {
     }
 }
 
-fn dn<T: Scalar, const N: usize>(v: [f64; N]) -> [T; N] {
+fn dn<T: Float, const N: usize>(v: [f64; N]) -> [T; N] {
     v.map(T::from64)
 }
 
-fn up<T: Scalar, const N: usize>(v: [T; N]) -> [f64; N] {
+fn up<T: Float, const N: usize>(v: [T; N]) -> [f64; N] {
     v.map(T::to64)
 }
 
-fn dn3x3<T: Scalar>(m: M3) -> [[T; 3]; 3] {
+fn dn3x3<T: Float>(m: M3) -> [[T; 3]; 3] {
     m.map(dn)
 }
 
-fn up3x3<T: Scalar>(m: [[T; 3]; 3]) -> M3 {
+fn up3x3<T: Float>(m: [[T; 3]; 3]) -> M3 {
     m.map(up)
 }
 
-fn up4x4<T: Scalar>(m: [[T; 4]; 4]) -> M4 {
+fn up4x4<T: Float>(m: [[T; 4]; 4]) -> M4 {
     m.map(up)
 }
 
@@ -108,7 +108,7 @@ fn up4x4<T: Scalar>(m: [[T; 4]; 4]) -> M4 {
 /// Arguments are converted to T, which is exact for the values the checks make (they are
 /// rounded to T when they are made).
 pub trait Api: 'static {
-    const SCALAR: &'static str;
+    const SCALAR: Scalar;
     const LAYOUT: Layout;
     /// `T::EPSILON`.
     const EPS: f64;
@@ -149,15 +149,15 @@ pub trait Api: 'static {
 }
 
 macro_rules! api {
-    ($name:ident, $t:ident, $layout:expr, $l:ident) => {
+    ($name:ident, $t:ident, $scalar:ident, $layout:expr, $l:ident) => {
         #[doc = concat!("The generated module `quatspec::", stringify!($l), "::", stringify!($t), "`.")]
         pub struct $name;
         impl Api for $name {
-            const SCALAR: &'static str = stringify!($t);
+            const SCALAR: Scalar = Scalar::$scalar;
             const LAYOUT: Layout = $layout;
             const EPS: f64 = <$t>::EPSILON as f64;
             fn round(x: f64) -> f64 {
-                <$t as Scalar>::from64(x).to64()
+                <$t as Float>::from64(x).to64()
             }
             fn identity() -> Q {
                 up(quatspec::$l::$t::identity())
@@ -274,10 +274,10 @@ macro_rules! api {
     };
 }
 
-api!(SvF64, f64, Layout::Sv, sv);
-api!(SvF32, f32, Layout::Sv, sv);
-api!(VsF64, f64, Layout::Vs, vs);
-api!(VsF32, f32, Layout::Vs, vs);
+api!(SvF64, f64, F64, Layout::Sv, sv);
+api!(SvF32, f32, F32, Layout::Sv, sv);
+api!(VsF64, f64, F64, Layout::Vs, vs);
+api!(VsF32, f32, F32, Layout::Vs, vs);
 
 /// A generated module, by name, for callers outside this file (the tests).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -2274,7 +2274,11 @@ fn run<A: Api, T: Args>(def: Def<T>, opts: &Options, salt: u64) -> Check {
             .params
             .iter()
             .zip(v.typed())
-            .map(|(n, (ty, vals))| (n.to_string(), ty, vals))
+            .map(|(n, (ty, values))| Input {
+                name: n.to_string(),
+                ty,
+                values,
+            })
             .collect(),
         lhs: c.lhs,
         rhs: c.rhs,
@@ -3439,7 +3443,7 @@ pub fn checks(opts: &Options) -> Vec<Check> {
 /// The checks of one implementation of the API: a generated module, or (in the tests) a
 /// deliberately wrong one, to show that the checks find what they should.
 pub fn checks_of<A: Api>(opts: &Options) -> Vec<Check> {
-    let module_salt = 2 * A::LAYOUT as u64 + u64::from(A::SCALAR == "f32");
+    let module_salt = 2 * A::LAYOUT as u64 + u64::from(A::SCALAR == Scalar::F32);
     module_checks::<A>(opts, module_salt + 1)
 }
 

@@ -23,62 +23,7 @@ use quatspec_core::{Layout, Spec, Type};
 
 use cases::{store, Cases};
 
-/// The result of one check.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    /// Shown exactly, on the expanded expressions.
-    Proved,
-    /// Every case within tolerance.
-    Passed,
-    /// A promise of the generated code is false.
-    Failed,
-    /// A statement of the table is false on some inputs.
-    Finding,
-}
-
-impl Status {
-    pub fn name(&self) -> &'static str {
-        match self {
-            Status::Proved => "proved",
-            Status::Passed => "passed",
-            Status::Failed => "failed",
-            Status::Finding => "finding",
-        }
-    }
-}
-
-/// A concrete input on which the two sides differ.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Counterexample {
-    /// Parameter name, type and value in storage order of the check's layout.
-    pub inputs: Vec<(String, Type, Vec<f64>)>,
-    pub lhs: Vec<f64>,
-    pub rhs: Vec<f64>,
-}
-
-/// One numeric check of one entry for one layout.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Check {
-    pub row: u32,
-    pub layout: Layout,
-    pub name: String,
-    /// `exact` for proofs, `f64` for numeric checks of the spec's expansions.
-    pub scalar: &'static str,
-    /// What is checked, in words.
-    pub claim: String,
-    pub status: Status,
-    pub cases: usize,
-    /// Cases where both sides are undefined (NaN), which say nothing either way.
-    pub undefined: usize,
-    pub failures: usize,
-    /// The largest error seen, relative to the values' size (see [`error`]).
-    pub max_error: f64,
-    /// The largest tolerance used.
-    pub tolerance: f64,
-    pub counterexample: Option<Counterexample>,
-    /// For a finding: the restriction of the inputs under which the statement does hold.
-    pub holds_when: Option<String>,
-}
+pub use quatspec_core::report::{Check, Counterexample, Input, Report, Scalar, Status};
 
 /// The error between two results: the largest componentwise difference relative to
 /// max(1, |a|, |b|); infinite where exactly one side is not finite.
@@ -247,7 +192,11 @@ fn compare(
                         .params
                         .iter()
                         .zip(&stored)
-                        .map(|(p, v)| (p.name.clone(), p.ty, v.clone()))
+                        .map(|(p, v)| Input {
+                            name: p.name.clone(),
+                            ty: p.ty,
+                            values: v.clone(),
+                        })
                         .collect(),
                     lhs: a,
                     rhs: b,
@@ -363,7 +312,7 @@ fn numeric_check(
         row: e.row.unwrap_or(0),
         layout,
         name: e.name.clone(),
-        scalar: "f64",
+        scalar: Scalar::F64,
         claim: with_defined_note(claim, st.cases, st.undefined),
         status,
         cases: st.cases,
@@ -489,7 +438,7 @@ fn exact_check(
         row: e.row.unwrap_or(0),
         layout,
         name: e.name.clone(),
-        scalar: "exact",
+        scalar: Scalar::Exact,
         claim: text.to_string(),
         status,
         cases: 1,
@@ -634,7 +583,7 @@ pub fn layout_proofs(spec: &Spec) -> Vec<Check> {
             row: e.row.unwrap_or(0),
             layout: Layout::Vs,
             name: e.name.clone(),
-            scalar: "exact",
+            scalar: Scalar::Exact,
             claim: format!(
                 "the vs expansion of {} is the sv expansion with indices permuted",
                 e.name

@@ -40,8 +40,11 @@ fn main() -> ExitCode {
         }
     };
     let start = std::time::Instant::now();
-    let checks = quatspec_verify::audit(&spec, &opts);
-    let hash = quatspec_core::sha256::sha256_hex(spec.source.as_bytes());
+    let report = quatspec_verify::Report {
+        spec_sha256: quatspec_core::sha256::sha256_hex(spec.source.as_bytes()),
+        checks: quatspec_verify::audit(&spec, &opts),
+    };
+    let (hash, checks) = (&report.spec_sha256, &report.checks);
     println!("quatspec audit of {} (sha256 {hash})", spec.file);
     // The generated code's float functions (its `math` module takes std where both are on).
     let math = if cfg!(feature = "std") {
@@ -57,9 +60,9 @@ fn main() -> ExitCode {
         opts.cases
     );
     println!();
-    print!("{}", quatspec_verify::report::table(&checks));
+    print!("{}", quatspec_verify::report::table(checks));
     println!();
-    print!("{}", quatspec_verify::report::findings(&checks));
+    print!("{}", quatspec_verify::report::findings(checks));
     let failed = checks
         .iter()
         .filter(|c| c.status == quatspec_verify::Status::Failed)
@@ -77,12 +80,12 @@ fn main() -> ExitCode {
         start.elapsed().as_secs_f64()
     );
     if let Some(f) = json_out {
-        if let Err(e) = std::fs::write(&f, quatspec_verify::report::json(&hash, &checks)) {
+        if let Err(e) = std::fs::write(&f, report.to_json()) {
             eprintln!("error: cannot write {f}: {e}");
             return ExitCode::from(2);
         }
     }
-    if quatspec_verify::any_failed(&checks) {
+    if quatspec_verify::any_failed(checks) {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS

@@ -1,7 +1,7 @@
 //! The audit in `cargo test`, with fewer random cases than the release command.
 
 use quatspec_core::Layout;
-use quatspec_verify::{audit, Options, Status};
+use quatspec_verify::{audit, Options, Report, Status};
 
 fn run() -> Vec<quatspec_verify::Check> {
     let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
@@ -129,4 +129,31 @@ fn the_tables_false_statements_are_found() {
             c.claim
         );
     }
+}
+
+/// The JSON report reads back as it was written, and a finding has the status `finding` in it,
+/// apart from the failures of the project's code.
+#[test]
+fn the_json_report_reads_back_and_tells_findings_from_failures() {
+    let report = Report {
+        spec_sha256: "ae6c".into(),
+        checks: run(),
+    };
+    let text = report.to_json();
+    let back = Report::from_json(&text).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.to_json(), text);
+    assert_eq!(back.checks.len(), report.checks.len());
+    for (a, b) in back.checks.iter().zip(&report.checks) {
+        assert_eq!((a.status, &a.claim, a.cases), (b.status, &b.claim, b.cases));
+        assert_eq!(a.counterexample.is_some(), b.counterexample.is_some());
+    }
+    let with = |status: &str| {
+        text.lines()
+            .filter(|l| l.contains(&format!("\"status\": \"{status}\"")))
+            .count()
+    };
+    let findings = report.checks.iter().filter(|c| c.status == Status::Finding);
+    assert_eq!(with("finding"), findings.count());
+    assert!(with("finding") > 0);
+    assert_eq!(with("failed"), 0);
 }

@@ -9,7 +9,7 @@ use proptest::test_runner::FileFailurePersistence;
 use quatspec_core::Layout;
 use quatspec_verify::code::strategies::{lambda, nonzero_quat, unit_pair, unit_quat, vec3};
 use quatspec_verify::code::{self, Api, Module, SvF64, Q, V};
-use quatspec_verify::{Options, Status};
+use quatspec_verify::{Options, Scalar, Status};
 
 fn options(cases: usize) -> Options {
     Options {
@@ -29,7 +29,7 @@ fn no_check_of_the_generated_functions_fails() {
                 "row {} {} {}: {} (max error {:e}, tolerance {:e}, {:?})",
                 c.row,
                 c.layout.name(),
-                c.scalar,
+                c.scalar.name(),
                 c.claim,
                 c.max_error,
                 c.tolerance,
@@ -43,22 +43,23 @@ fn no_check_of_the_generated_functions_fails() {
 #[test]
 fn every_module_has_the_same_checks() {
     let checks = code::checks(&options(10));
-    let claims = |layout: Layout, scalar: &str| -> Vec<String> {
+    let claims = |layout: Layout, scalar: Scalar| -> Vec<String> {
         checks
             .iter()
             .filter(|c| c.layout == layout && c.scalar == scalar)
             .map(|c| c.claim.clone())
             .collect()
     };
-    let reference = claims(Layout::Sv, "f64");
+    let reference = claims(Layout::Sv, Scalar::F64);
     assert!(reference.len() >= 28, "{} checks", reference.len());
     for layout in Layout::ALL {
-        for scalar in ["f32", "f64"] {
+        for scalar in [Scalar::F32, Scalar::F64] {
             assert_eq!(
                 claims(layout, scalar),
                 reference,
-                "{} {scalar}",
-                layout.name()
+                "{} {}",
+                layout.name(),
+                scalar.name()
             );
         }
     }
@@ -89,7 +90,7 @@ fn the_checks_are_deterministic() {
 struct Literal;
 
 impl Api for Literal {
-    const SCALAR: &'static str = "f64";
+    const SCALAR: Scalar = Scalar::F64;
     const LAYOUT: Layout = Layout::Sv;
     const EPS: f64 = f64::EPSILON;
     fn round(x: f64) -> f64 {
@@ -236,7 +237,7 @@ fn the_checks_catch_the_tables_literal_formulas() {
         .and_then(|c| c.counterexample.as_ref())
         .expect("a counterexample");
     assert_eq!(c.inputs.len(), 1);
-    assert_eq!(c.inputs[0].2.len(), 4);
+    assert_eq!(c.inputs[0].values.len(), 4);
     assert_eq!((c.lhs.len(), c.rhs.len()), (4, 4));
 }
 
