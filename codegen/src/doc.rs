@@ -12,6 +12,7 @@ use quatspec_core::eval::eval;
 use quatspec_core::expand::expand_entry;
 use quatspec_core::layout::{Layout, COMPONENTS};
 use quatspec_core::model::{EntryKind, Spec, Type};
+use quatspec_core::report::{Check, Report, Status};
 
 use crate::latex;
 use crate::{op_counts, sha256_hex, Scalar, VERSION};
@@ -35,8 +36,7 @@ pub struct AuditCheck {
     /// The entry the check is about.
     pub name: String,
     pub claim: String,
-    /// `proved`, `passed`, `failed` or `finding` (a `failed` check that is listed among the
-    /// findings is a finding).
+    /// `proved`, `passed`, `failed` or `finding`.
     pub status: String,
     pub cases: u64,
     pub undefined: u64,
@@ -68,39 +68,14 @@ pub struct Audit {
 }
 
 impl Audit {
-    /// Reads the report.
+    /// Reads the report ([`Report::from_json`]); an error names the line and column.
     pub fn parse(text: &str) -> Result<Audit, String> {
-        let v = json::parse(text)?;
-        let spec_sha256 = v.get("spec_sha256")?.str()?.to_string();
-        let findings: Vec<AuditFinding> = match v.field("findings") {
-            Some(f) => f
-                .arr()?
-                .iter()
-                .enumerate()
-                .map(|(i, f)| finding(f).map_err(|e| format!("findings[{i}]: {e}")))
-                .collect::<Result<_, _>>()?,
-            None => Vec::new(),
-        };
-        let mut checks = Vec::new();
-        let mut next = 0;
-        for (i, c) in v.get("checks")?.arr()?.iter().enumerate() {
-            let mut check = audit_check(c).map_err(|e| format!("checks[{i}]: {e}"))?;
-            // The report lists the findings in the order of their checks; a finding's check
-            // may carry the status `failed`.
-            if matches!(check.status.as_str(), "failed" | "finding") {
-                if let Some(f) = findings.get(next).filter(|f| {
-                    f.row == check.row && f.layout == check.layout && f.claim == check.claim
-                }) {
-                    check.status = "finding".into();
-                    check.finding = Some(f.clone());
-                    next += 1;
-                }
-            }
-            checks.push(check);
-        }
+        let report = Report::from_json(text).map_err(|e| {
+            format!("{e} (rerun `{AUDIT_COMMAND}` for a report this version reads)")
+        })?;
         Ok(Audit {
-            spec_sha256,
-            checks,
+            checks: report.checks.iter().map(AuditCheck::of).collect(),
+            spec_sha256: report.spec_sha256,
         })
     }
 
@@ -118,320 +93,59 @@ impl Audit {
     }
 }
 
-fn audit_check(c: &json::Value) -> Result<AuditCheck, String> {
-    Ok(AuditCheck {
-        row: c.get("row")?.uint()? as u32,
-        layout: c.get("layout")?.str()?.to_string(),
-        scalar: c.get("scalar")?.str()?.to_string(),
-        name: c.get("name")?.str()?.to_string(),
-        claim: c.get("claim")?.str()?.to_string(),
-        status: c.get("status")?.str()?.to_string(),
-        cases: c.get("cases")?.uint()?,
-        undefined: c.field("undefined").map_or(Ok(0), |u| u.uint())?,
-        max_error: c.field("max_error").map(number).unwrap_or_default(),
-        tolerance: c.field("tolerance").map(number).unwrap_or_default(),
-        finding: None,
-    })
-}
-
-fn finding(f: &json::Value) -> Result<AuditFinding, String> {
-    let mut counterexample = Vec::new();
-    if let Some(json::Value::Obj(fields)) = f.field("counterexample") {
-        for (k, v) in fields {
-            counterexample.push((k.clone(), values(v)));
+impl AuditCheck {
+    /// A check of the report as the document shows it.
+    fn of(c: &Check) -> AuditCheck {
+        AuditCheck {
+            row: c.row,
+            layout: c.layout.name().into(),
+            scalar: c.scalar.name().into(),
+            name: c.name.clone(),
+            claim: c.claim.clone(),
+            status: c.status.name().into(),
+            cases: c.cases as u64,
+            undefined: c.undefined as u64,
+            max_error: number(c.max_error),
+            tolerance: number(c.tolerance),
+            finding: (c.status == Status::Finding).then(|| AuditFinding::of(c)),
         }
     }
-    Ok(AuditFinding {
-        row: f.get("row")?.uint()? as u32,
-        layout: f.get("layout")?.str()?.to_string(),
-        claim: f.get("claim")?.str()?.to_string(),
-        false_on: f
-            .field("false_on")
-            .and_then(|x| x.str().ok())
-            .unwrap_or("")
-            .to_string(),
-        counterexample,
-        holds_when: f
-            .field("holds_when")
-            .and_then(|x| x.str().ok())
-            .unwrap_or("")
-            .to_string(),
-    })
 }
 
-/// A number of the report, short: `2.2e-16`, or `NaN` and `inf` as the report spells them.
-fn number(v: &json::Value) -> String {
-    match v {
-        json::Value::Num(x) if *x == 0.0 => "0".into(),
-        json::Value::Num(x) => format!("{x:.1e}"),
-        json::Value::Str(s) => s.clone(),
-        _ => String::new(),
+impl AuditFinding {
+    /// A finding of the report as the document shows it.
+    fn of(c: &Check) -> AuditFinding {
+        let mut counterexample = Vec::new();
+        if let Some(x) = &c.counterexample {
+            counterexample.extend(x.inputs.iter().map(|i| (i.name.clone(), values(&i.values))));
+            counterexample.push(("left".into(), values(&x.lhs)));
+            counterexample.push(("right".into(), values(&x.rhs)));
+        }
+        AuditFinding {
+            row: c.row,
+            layout: c.layout.name().into(),
+            claim: c.claim.clone(),
+            false_on: format!("{} of {} cases", c.failures, c.cases),
+            counterexample,
+            holds_when: c.holds_when.clone().unwrap_or_default(),
+        }
+    }
+}
+
+/// A number of the report, short: `2.2e-16`, `0`, or `NaN`, `inf` and `-inf` as the report
+/// spells them.
+fn number(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.1e}")
     }
 }
 
 /// A list of values of a counterexample, as `[1, 0, 0, 0]`.
-fn values(v: &json::Value) -> String {
-    match v {
-        json::Value::Arr(xs) => {
-            let parts: Vec<String> = xs
-                .iter()
-                .map(|x| match x {
-                    json::Value::Num(n) => format!("{n}"),
-                    json::Value::Str(s) => s.clone(),
-                    other => format!("{other:?}"),
-                })
-                .collect();
-            format!("[{}]", parts.join(", "))
-        }
-        json::Value::Num(n) => format!("{n}"),
-        json::Value::Str(s) => s.clone(),
-        other => format!("{other:?}"),
-    }
-}
-
-/// A small JSON reader: enough for the audit report, no dependency.
-mod json {
-    #[derive(Clone, Debug, PartialEq)]
-    pub enum Value {
-        Null,
-        Bool(bool),
-        Num(f64),
-        Str(String),
-        Arr(Vec<Value>),
-        Obj(Vec<(String, Value)>),
-    }
-
-    impl Value {
-        pub fn field(&self, key: &str) -> Option<&Value> {
-            match self {
-                Value::Obj(fs) => fs.iter().find(|(k, _)| k == key).map(|(_, v)| v),
-                _ => None,
-            }
-        }
-
-        pub fn get(&self, key: &str) -> Result<&Value, String> {
-            self.field(key)
-                .ok_or_else(|| format!("missing field `{key}`"))
-        }
-
-        pub fn str(&self) -> Result<&str, String> {
-            match self {
-                Value::Str(s) => Ok(s),
-                other => Err(format!("expected a string, found {other:?}")),
-            }
-        }
-
-        pub fn uint(&self) -> Result<u64, String> {
-            match self {
-                Value::Num(x) if *x >= 0.0 && x.fract() == 0.0 && *x < 1e15 => Ok(*x as u64),
-                other => Err(format!("expected a whole number, found {other:?}")),
-            }
-        }
-
-        pub fn arr(&self) -> Result<&[Value], String> {
-            match self {
-                Value::Arr(xs) => Ok(xs),
-                other => Err(format!("expected an array, found {other:?}")),
-            }
-        }
-    }
-
-    pub fn parse(text: &str) -> Result<Value, String> {
-        let mut p = Parser {
-            s: text.as_bytes(),
-            i: 0,
-        };
-        let v = p.value(0)?;
-        p.ws();
-        if p.i != p.s.len() {
-            return Err(p.err("unexpected text after the JSON value"));
-        }
-        Ok(v)
-    }
-
-    struct Parser<'a> {
-        s: &'a [u8],
-        i: usize,
-    }
-
-    impl Parser<'_> {
-        fn err(&self, msg: &str) -> String {
-            let before = &self.s[..self.i.min(self.s.len())];
-            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-            let col = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-            format!("invalid JSON at line {line}, column {col}: {msg}")
-        }
-
-        fn ws(&mut self) {
-            while self.i < self.s.len() && matches!(self.s[self.i], b' ' | b'\t' | b'\n' | b'\r') {
-                self.i += 1;
-            }
-        }
-
-        fn peek(&self) -> Option<u8> {
-            self.s.get(self.i).copied()
-        }
-
-        fn expect(&mut self, c: u8) -> Result<(), String> {
-            self.ws();
-            if self.peek() == Some(c) {
-                self.i += 1;
-                Ok(())
-            } else {
-                Err(self.err(&format!("expected `{}`", c as char)))
-            }
-        }
-
-        fn value(&mut self, depth: usize) -> Result<Value, String> {
-            if depth > 64 {
-                return Err(self.err("nested too deeply"));
-            }
-            self.ws();
-            match self.peek() {
-                Some(b'{') => {
-                    self.i += 1;
-                    let mut fields = Vec::new();
-                    self.ws();
-                    if self.peek() == Some(b'}') {
-                        self.i += 1;
-                        return Ok(Value::Obj(fields));
-                    }
-                    loop {
-                        self.ws();
-                        let k = self.string()?;
-                        self.expect(b':')?;
-                        let v = self.value(depth + 1)?;
-                        fields.push((k, v));
-                        self.ws();
-                        match self.peek() {
-                            Some(b',') => self.i += 1,
-                            Some(b'}') => {
-                                self.i += 1;
-                                return Ok(Value::Obj(fields));
-                            }
-                            _ => return Err(self.err("expected `,` or `}`")),
-                        }
-                    }
-                }
-                Some(b'[') => {
-                    self.i += 1;
-                    let mut xs = Vec::new();
-                    self.ws();
-                    if self.peek() == Some(b']') {
-                        self.i += 1;
-                        return Ok(Value::Arr(xs));
-                    }
-                    loop {
-                        xs.push(self.value(depth + 1)?);
-                        self.ws();
-                        match self.peek() {
-                            Some(b',') => self.i += 1,
-                            Some(b']') => {
-                                self.i += 1;
-                                return Ok(Value::Arr(xs));
-                            }
-                            _ => return Err(self.err("expected `,` or `]`")),
-                        }
-                    }
-                }
-                Some(b'"') => Ok(Value::Str(self.string()?)),
-                Some(b't') => self.word("true", Value::Bool(true)),
-                Some(b'f') => self.word("false", Value::Bool(false)),
-                Some(b'n') => self.word("null", Value::Null),
-                Some(c) if c == b'-' || c.is_ascii_digit() => self.number(),
-                _ => Err(self.err("expected a value")),
-            }
-        }
-
-        fn word(&mut self, w: &str, v: Value) -> Result<Value, String> {
-            if self.s[self.i..].starts_with(w.as_bytes()) {
-                self.i += w.len();
-                Ok(v)
-            } else {
-                Err(self.err("expected a value"))
-            }
-        }
-
-        fn number(&mut self) -> Result<Value, String> {
-            let start = self.i;
-            while self.i < self.s.len()
-                && matches!(
-                    self.s[self.i],
-                    b'-' | b'+' | b'.' | b'e' | b'E' | b'0'..=b'9'
-                )
-            {
-                self.i += 1;
-            }
-            let text = std::str::from_utf8(&self.s[start..self.i]).unwrap_or("");
-            text.parse::<f64>()
-                .map(Value::Num)
-                .map_err(|_| self.err(&format!("bad number `{text}`")))
-        }
-
-        fn hex4(&mut self) -> Result<u32, String> {
-            let digits = self
-                .s
-                .get(self.i..self.i + 4)
-                .and_then(|d| std::str::from_utf8(d).ok())
-                .and_then(|d| u32::from_str_radix(d, 16).ok())
-                .ok_or_else(|| self.err("bad \\u escape"))?;
-            self.i += 4;
-            Ok(digits)
-        }
-
-        fn string(&mut self) -> Result<String, String> {
-            if self.peek() != Some(b'"') {
-                return Err(self.err("expected a string"));
-            }
-            self.i += 1;
-            let mut out: Vec<u8> = Vec::new();
-            loop {
-                let Some(c) = self.peek() else {
-                    return Err(self.err("unterminated string"));
-                };
-                self.i += 1;
-                match c {
-                    b'"' => break,
-                    b'\\' => {
-                        let Some(e) = self.peek() else {
-                            return Err(self.err("unterminated string"));
-                        };
-                        self.i += 1;
-                        let ch = match e {
-                            b'"' => '"',
-                            b'\\' => '\\',
-                            b'/' => '/',
-                            b'b' => '\u{8}',
-                            b'f' => '\u{c}',
-                            b'n' => '\n',
-                            b'r' => '\r',
-                            b't' => '\t',
-                            b'u' => {
-                                let hi = self.hex4()?;
-                                let code = if (0xd800..0xdc00).contains(&hi)
-                                    && self.s[self.i..].starts_with(b"\\u")
-                                {
-                                    self.i += 2;
-                                    let lo = self.hex4()?;
-                                    0x10000
-                                        + ((hi - 0xd800) << 10)
-                                        + (lo.wrapping_sub(0xdc00) & 0x3ff)
-                                } else {
-                                    hi
-                                };
-                                char::from_u32(code).unwrap_or('\u{fffd}')
-                            }
-                            _ => return Err(self.err("bad escape")),
-                        };
-                        let mut buf = [0u8; 4];
-                        out.extend_from_slice(ch.encode_utf8(&mut buf).as_bytes());
-                    }
-                    c => out.push(c),
-                }
-            }
-            String::from_utf8(out).map_err(|_| self.err("the string is not UTF-8"))
-        }
-    }
+fn values(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+    format!("[{}]", parts.join(", "))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1311,12 +1025,9 @@ mod tests {
 
     const REPORT: &str = r#"{ "spec_sha256": "abc",
   "checks": [
-    { "row": 5, "layout": "sv", "scalar": "exact", "name": "cross_as_written", "claim": "cross_as_written equals (0, cross(a.v, b.v))", "status": "failed", "cases": 1, "undefined": 0, "max_error": 0e0, "tolerance": 0e0 },
-    { "row": 5, "layout": "sv", "scalar": "f64", "name": "cross", "claim": "x \"quoted\" \u00e9", "status": "passed", "cases": 10009, "undefined": 2, "max_error": 1.5e-16, "tolerance": "NaN" },
-    { "row": 6, "layout": "vs", "scalar": "f64", "name": "mul", "claim": "mul equals mul", "status": "failed", "cases": 9, "undefined": 0, "max_error": 1e0, "tolerance": 1e-15 }
-  ],
-  "findings": [
-    { "row": 5, "layout": "sv", "claim": "cross_as_written equals (0, cross(a.v, b.v))", "counterexample": { "a": [1e0, 0e0, 0e0, 0e0], "left": ["NaN"], "right": [1e0] }, "false_on": "0 of 1 cases" }
+    {"row": 5, "layout": "sv", "scalar": "exact", "name": "cross_as_written", "claim": "cross_as_written equals (0, cross(a.v, b.v))", "status": "finding", "cases": 1, "undefined": 0, "failures": 1, "max_error": 0.0, "tolerance": 0.0, "counterexample": {"inputs": [{"name": "a", "type": "Quat", "values": [1.0, 0.0, 0.0, 0.0]}], "left": ["NaN"], "right": [1.0]}, "holds_when": "a and b pure (s = 0)"},
+    {"row": 5, "layout": "sv", "scalar": "f64", "name": "cross", "claim": "x \"quoted\" \u00e9", "status": "passed", "cases": 10009, "undefined": 2, "failures": 0, "max_error": 1.5e-16, "tolerance": "NaN"},
+    {"row": 6, "layout": "vs", "scalar": "f64", "name": "mul", "claim": "mul equals mul", "status": "failed", "cases": 9, "undefined": 0, "failures": 9, "max_error": 1e0, "tolerance": 1e-15, "counterexample": {"inputs": [], "left": [1.0], "right": ["-inf"]}}
   ] }
 "#;
 
@@ -1335,11 +1046,14 @@ mod tests {
                 ("right".to_string(), "[1]".to_string())
             ]
         );
+        assert_eq!(f.holds_when, "a and b pure (s = 0)");
+        assert_eq!(f.false_on, "1 of 1 cases");
         assert_eq!(a.checks[1].claim, "x \"quoted\" é");
         assert_eq!(a.checks[1].undefined, 2);
         assert_eq!(a.checks[1].max_error, "1.5e-16");
         assert_eq!(a.checks[1].tolerance, "NaN");
-        // A failed check that is not among the findings stays failed.
+        // A failed check is a failure of the project's code, not a finding, counterexample or
+        // not.
         assert_eq!(a.checks[2].status, "failed");
         assert!(a.checks[2].finding.is_none());
     }
@@ -1349,10 +1063,11 @@ mod tests {
         let e = Audit::parse("{ \"spec_sha256\": \"a\", \"checks\": [ { \"row\": 1 ").unwrap_err();
         assert!(e.contains("line 1"), "{e}");
         let e = Audit::parse("{ \"spec_sha256\": \"a\" }").unwrap_err();
-        assert!(e.contains("checks"), "{e}");
+        assert!(e.contains("missing field `checks`"), "{e}");
         let e =
             Audit::parse("{ \"spec_sha256\": \"a\", \"checks\": [ { \"row\": 1 } ] }").unwrap_err();
-        assert!(e.contains("checks[0]"), "{e}");
+        assert!(e.contains("missing field `layout` at line 1"), "{e}");
+        assert!(e.contains("rerun"), "{e}");
     }
 
     #[test]
