@@ -1,0 +1,284 @@
+//! Running a check: its definition ([`Def`]), its hard and random cases, the shrinking of a
+//! failing random case with proptest's `ValueTree`, and the seed of its random cases.
+
+use std::fmt::Debug;
+use std::marker::PhantomData;
+
+use proptest::strategy::{BoxedStrategy, Strategy, ValueTree};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use quatspec_core::Type;
+
+use super::api::Api;
+use super::error_model::Compared;
+use crate::{Check, Counterexample, Input, Options, Scalar, Status};
+
+/// An argument of a check, for the counterexample.
+pub(super) trait Arg {
+    fn typed(&self) -> (Type, Vec<f64>);
+}
+
+impl Arg for [f64; 4] {
+    fn typed(&self) -> (Type, Vec<f64>) {
+        (Type::Quat, self.to_vec())
+    }
+}
+
+impl Arg for [f64; 3] {
+    fn typed(&self) -> (Type, Vec<f64>) {
+        (Type::Vec3, self.to_vec())
+    }
+}
+
+impl Arg for [[f64; 3]; 3] {
+    fn typed(&self) -> (Type, Vec<f64>) {
+        (Type::Mat3, self.iter().flatten().copied().collect())
+    }
+}
+
+impl Arg for f64 {
+    fn typed(&self) -> (Type, Vec<f64>) {
+        (Type::Scalar, vec![*self])
+    }
+}
+
+/// The arguments of a check.
+pub(super) trait Args: Clone + Debug + 'static {
+    fn typed(&self) -> Vec<(Type, Vec<f64>)>;
+}
+
+impl<A: Arg + Clone + Debug + 'static> Args for (A,) {
+    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
+        vec![self.0.typed()]
+    }
+}
+
+impl<A: Arg + Clone + Debug + 'static, B: Arg + Clone + Debug + 'static> Args for (A, B) {
+    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
+        vec![self.0.typed(), self.1.typed()]
+    }
+}
+
+impl<
+        A: Arg + Clone + Debug + 'static,
+        B: Arg + Clone + Debug + 'static,
+        C: Arg + Clone + Debug + 'static,
+    > Args for (A, B, C)
+{
+    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
+        vec![self.0.typed(), self.1.typed(), self.2.typed()]
+    }
+}
+
+impl<
+        A: Arg + Clone + Debug + 'static,
+        B: Arg + Clone + Debug + 'static,
+        C: Arg + Clone + Debug + 'static,
+        D: Arg + Clone + Debug + 'static,
+    > Args for (A, B, C, D)
+{
+    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
+        vec![
+            self.0.typed(),
+            self.1.typed(),
+            self.2.typed(),
+            self.3.typed(),
+        ]
+    }
+}
+
+/// The inputs of a check: hard cases, then a strategy for random ones.
+pub(super) type Inputs<T> = (Vec<T>, BoxedStrategy<T>);
+
+/// One check of a generated function: what it claims, its inputs and its comparison. Each is
+/// defined beside the derivation of its tolerance, in the file of its row.
+pub(super) struct Def<T> {
+    /// The check's name among all: the property's.
+    pub id: &'static str,
+    pub row: u32,
+    /// The generated function under test.
+    pub name: &'static str,
+    pub claim: &'static str,
+    pub params: &'static [&'static str],
+    pub salt: u64,
+    /// The hard cases, tried first in order, and the strategy `Options::cases` draw from.
+    pub inputs: fn() -> Inputs<T>,
+    /// `None`: the case is outside the check's domain (counted as undefined).
+    pub eval: fn(&T) -> Option<Compared>,
+}
+
+/// The checks of one module as the rows register them, each ready to run.
+pub(super) struct Suite<A> {
+    checks: Vec<Registered>,
+    module: PhantomData<A>,
+}
+
+/// A registered check, its inputs' type erased.
+struct Registered {
+    row: u32,
+    id: &'static str,
+    run: Box<dyn Fn(&Options) -> Check>,
+}
+
+impl<A: Api> Suite<A> {
+    pub fn new() -> Suite<A> {
+        Suite {
+            checks: Vec::new(),
+            module: PhantomData,
+        }
+    }
+
+    /// Registers a check; its id must be new, since its random cases derive from it.
+    pub fn add<T: Args>(&mut self, def: Def<T>) {
+        let taken = self.checks.iter().any(|c| c.id == def.id);
+        assert!(!taken, "two checks have the id {}", def.id);
+        self.checks.push(Registered {
+            row: def.row,
+            id: def.id,
+            run: Box::new(move |opts| run::<A, T>(&def, opts)),
+        });
+    }
+
+    /// The checks' ids, in the order of registration.
+    #[cfg(test)]
+    pub fn ids(&self) -> Vec<&'static str> {
+        self.checks.iter().map(|c| c.id).collect()
+    }
+
+    /// Runs every check, ordered by row (in the order of registration within a row).
+    pub fn run(mut self, opts: &Options) -> Vec<Check> {
+        self.checks.sort_by_key(|c| c.row);
+        self.checks.iter().map(|c| (c.run)(opts)).collect()
+    }
+}
+
+/// The 32-byte ChaCha seed of a check, from the run's seed and the check's own salt.
+fn seed_bytes(seed: u64, salt: u64) -> [u8; 32] {
+    let mut x = seed ^ salt.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let mut out = [0u8; 32];
+    for chunk in out.chunks_mut(8) {
+        // splitmix64
+        x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = x;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        chunk.copy_from_slice(&z.to_le_bytes());
+    }
+    out
+}
+
+fn fails(c: &Option<Compared>) -> bool {
+    matches!(c, Some(c) if !c.ok())
+}
+
+/// Shrinking bound: simplification steps tried on a failing random case.
+const MAX_SHRINK: usize = 4096;
+
+fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
+    let config = Config {
+        cases: opts.cases.min(u32::MAX as usize) as u32,
+        rng_algorithm: RngAlgorithm::ChaCha,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let module = 2 * A::LAYOUT as u64 + u64::from(A::SCALAR == Scalar::F32) + 1;
+    let salt = module << 32 | def.salt;
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(opts.seed, salt));
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let (hard, random) = (def.inputs)();
+    let (mut undefined, mut failures) = (0usize, 0usize);
+    let (mut max_error, mut tolerance) = (0.0f64, 0.0f64);
+    let mut cex: Option<(T, Compared)> = None;
+    let mut record = |c: &Option<Compared>| match c {
+        None => undefined += 1,
+        Some(c) => {
+            max_error = max_error.max(c.error);
+            tolerance = tolerance.max(c.tolerance);
+            if !c.ok() {
+                failures += 1;
+            }
+        }
+    };
+    for v in &hard {
+        let c = (def.eval)(v);
+        record(&c);
+        if cex.is_none() && fails(&c) {
+            cex = c.map(|c| (v.clone(), c));
+        }
+    }
+    for _ in 0..opts.cases {
+        let mut tree = match random.new_tree(&mut runner) {
+            Ok(t) => t,
+            Err(e) => panic!("strategy of {} failed: {e}", def.id),
+        };
+        let v = tree.current();
+        let c = (def.eval)(&v);
+        record(&c);
+        if cex.is_none() {
+            if let Some(c) = c.filter(|c| !c.ok()) {
+                cex = Some(shrink(&mut *tree, def.eval, (v, c)));
+            }
+        }
+    }
+    let cases = hard.len() + opts.cases;
+    let counterexample = cex.map(|(v, c)| Counterexample {
+        inputs: def
+            .params
+            .iter()
+            .zip(v.typed())
+            .map(|(n, (ty, values))| Input {
+                name: n.to_string(),
+                ty,
+                values,
+            })
+            .collect(),
+        lhs: c.lhs,
+        rhs: c.rhs,
+    });
+    Check {
+        row: def.row,
+        layout: A::LAYOUT,
+        name: def.name.to_string(),
+        scalar: A::SCALAR,
+        claim: crate::with_defined_note(def.claim.to_string(), cases, undefined),
+        status: if failures == 0 && crate::enough_defined(cases, undefined) {
+            Status::Passed
+        } else {
+            Status::Failed
+        },
+        cases,
+        undefined,
+        failures,
+        max_error,
+        tolerance,
+        counterexample,
+        holds_when: None,
+    }
+}
+
+/// A simpler case that still fails, from a failing random one: simplify while the case still
+/// fails, step back where it stops failing, at most [`MAX_SHRINK`] steps.
+fn shrink<T: Debug>(
+    tree: &mut dyn ValueTree<Value = T>,
+    eval: fn(&T) -> Option<Compared>,
+    first: (T, Compared),
+) -> (T, Compared) {
+    let mut best = first;
+    if !tree.simplify() {
+        return best;
+    }
+    for _ in 0..MAX_SHRINK {
+        let w = tree.current();
+        let more = match eval(&w) {
+            Some(c) if !c.ok() => {
+                best = (w, c);
+                tree.simplify()
+            }
+            _ => tree.complicate(),
+        };
+        if !more {
+            break;
+        }
+    }
+    best
+}
