@@ -6,7 +6,7 @@ use std::marker::PhantomData;
 
 use proptest::strategy::{BoxedStrategy, Strategy, ValueTree};
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-use quatspec_core::Type;
+use quatspec_core::{Layout, Type};
 
 use super::api::Api;
 use super::error_model::Compared;
@@ -92,14 +92,14 @@ pub(super) type Inputs<T> = (Vec<T>, BoxedStrategy<T>);
 /// One check of a generated function: what it claims, its inputs and its comparison. Each is
 /// defined beside the derivation of its tolerance, in the file of its row.
 pub(super) struct Def<T> {
-    /// The check's name among all: the property's.
+    /// The check's name among all, the property's: the seed of its random cases derives from
+    /// it (see [`seed_bytes`]).
     pub id: &'static str,
     pub row: u32,
     /// The generated function under test.
     pub name: &'static str,
     pub claim: &'static str,
     pub params: &'static [&'static str],
-    pub salt: u64,
     /// The hard cases, tried first in order, and the strategy `Options::cases` draw from.
     pub inputs: fn() -> Inputs<T>,
     /// `None`: the case is outside the check's domain (counted as undefined).
@@ -151,9 +151,26 @@ impl<A: Api> Suite<A> {
     }
 }
 
-/// The 32-byte ChaCha seed of a check, from the run's seed and the check's own salt.
-fn seed_bytes(seed: u64, salt: u64) -> [u8; 32] {
-    let mut x = seed ^ salt.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+/// The 32-byte ChaCha seed of a check's random cases: FNV-1a of the check's id, its module's
+/// layout and scalar type and the run's seed, stretched by splitmix64. It depends on nothing
+/// else, so a check draws the same cases wherever it is registered, and adding or moving a
+/// check changes no other check's cases.
+fn seed_bytes(seed: u64, layout: Layout, scalar: Scalar, id: &str) -> [u8; 32] {
+    const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
+    const FNV_PRIME: u64 = 0x0100_0000_01B3;
+    let parts = [
+        id.as_bytes(),
+        layout.name().as_bytes(),
+        scalar.name().as_bytes(),
+        &seed.to_le_bytes(),
+    ];
+    let mut x = FNV_OFFSET;
+    for part in parts {
+        // 0xFF ends each part: no UTF-8 text holds it, so no two lists of parts hash alike.
+        for &b in part.iter().chain(&[0xFF]) {
+            x = (x ^ u64::from(b)).wrapping_mul(FNV_PRIME);
+        }
+    }
     let mut out = [0u8; 32];
     for chunk in out.chunks_mut(8) {
         // splitmix64
@@ -181,9 +198,8 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
         failure_persistence: None,
         ..Config::default()
     };
-    let module = 2 * A::LAYOUT as u64 + u64::from(A::SCALAR == Scalar::F32) + 1;
-    let salt = module << 32 | def.salt;
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(opts.seed, salt));
+    let seed = seed_bytes(opts.seed, A::LAYOUT, A::SCALAR, def.id);
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &seed);
     let mut runner = TestRunner::new_with_rng(config, rng);
     let (hard, random) = (def.inputs)();
     let (mut undefined, mut failures) = (0usize, 0usize);
@@ -281,4 +297,22 @@ fn shrink<T: Debug>(
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The seed of a check is a fixed function of its id, module and the run's seed: a change
+    /// of it changes every check's random cases, and should be one on purpose.
+    #[test]
+    fn a_checks_seed_is_fixed_by_its_id_and_module() {
+        let seed = |layout, scalar, id| seed_bytes(0x5EED, layout, scalar, id);
+        let mul = seed(Layout::Sv, Scalar::F64, "mul_norm");
+        assert_eq!(mul[..8], [230, 101, 143, 68, 114, 70, 113, 134]);
+        assert_ne!(mul, seed(Layout::Vs, Scalar::F64, "mul_norm"));
+        assert_ne!(mul, seed(Layout::Sv, Scalar::F32, "mul_norm"));
+        assert_ne!(mul, seed(Layout::Sv, Scalar::F64, "mul_norm_"));
+        assert_ne!(mul, seed_bytes(0x5EEE, Layout::Sv, Scalar::F64, "mul_norm"));
+    }
 }

@@ -26,7 +26,6 @@ fn axis_angle_reference<A: Api>() -> Def<(V, f64)> {
         claim: "from_axis_angle(axis, θ) = (cos(θ/2), axis sin(θ/2)) (f64), unit axis; \
                 tol 3.7u + 2ε₆₄",
         params: &["axis", "angle"],
-        salt: 51,
         inputs: || {
             let axes: Vec<V> = [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.6, -0.8]]
                 .into_iter()

@@ -24,7 +24,6 @@ fn cross_as_the_table<A: Api>() -> Def<(Q, Q)> {
         claim: "cross(a, b) = ½(a ⊗ b - b* ⊗ a*) (double-double), relative to |a||b|; \
                 tol 2(γ(4) + u)",
         params: &["a", "b"],
-        salt: 50,
         inputs: general_pair::<A>,
         eval: |&(a, b)| {
             let (am, bm) = (math_dd::<A>(&a), math_dd::<A>(&b));

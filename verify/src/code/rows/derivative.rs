@@ -24,7 +24,6 @@ fn omega_matrix_product<A: Api>() -> Def<(Q, V)> {
         claim: "0.5·omega_matrix(ω)·q (faer, f64) = derivative(q, ω), relative to |ω||q|; \
                 tol (γ(3) + γ₆₄(4))/2",
         params: &["q", "omega"],
-        salt: 9,
         inputs: velocity_inputs::<A>,
         eval: |&(q, omega)| {
             let lhs = col_to_q(&(mat4(&A::omega_matrix(omega)) * col4(&q))).map(|x| 0.5 * x);

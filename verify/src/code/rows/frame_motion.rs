@@ -26,7 +26,6 @@ pub(in crate::code) fn angular_velocity_round_trip<A: Api>() -> Def<(Q, V)> {
         claim: "angular_velocity(q, derivative(q, ω)) = ω for nonzero q, relative to |ω|; \
                 tol √3γ(8) + 2γ(3)",
         params: &["q", "omega"],
-        salt: 10,
         inputs: velocity_inputs::<A>,
         eval: |&(q, omega)| {
             let out = A::angular_velocity(q, A::derivative(q, omega));
@@ -54,7 +53,6 @@ fn angular_velocity_scalar_zero<A: Api>() -> Def<(Q, V)> {
         claim: "scalar part of 2·mul(derivative(q, ω), inverse(q)) = 0, relative to |ω|; \
                 tol γ(4) + 2γ(3) + γ(5)",
         params: &["q", "omega"],
-        salt: 11,
         inputs: velocity_inputs::<A>,
         eval: |&(q, omega)| {
             let p = A::mul(A::derivative(q, omega), A::inverse(q)).map(|x| 2.0 * x);

@@ -28,7 +28,6 @@ fn try_from_rotation_matrix_guard<A: Api>() -> Def<(M3,)> {
                 exactly where every entry of m mᵀ - 1 is within sqrt(ε) and det m > 0 \
                 (double-double), None elsewhere",
         params: &["m"],
-        salt: 52,
         inputs: rotation_matrices::<A>,
         eval: |&(m,)| {
             let tol = A::EPS.sqrt();
@@ -144,7 +143,6 @@ pub(in crate::code) fn rotation_matrix_round_trip<A: Api>() -> Def<(Q,)> {
         claim: "from_rotation_matrix(to_rotation_matrix(q)) = ±q with s >= 0, unit q; \
                 tol 4.4(5u + 2|η|) + |η|/2 + 21u",
         params: &["q"],
-        salt: 8,
         inputs: unit_one::<A>,
         eval: |&(q,)| {
             let out = A::from_rotation_matrix(A::to_rotation_matrix(q));

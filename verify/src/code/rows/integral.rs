@@ -44,7 +44,6 @@ fn integrate_norm<A: Api>() -> Def<(Q, V, f64)> {
         name: "integrate",
         claim: "|integrate(q0, ω, t)| = |q0|, ω t from 0 to 1e9; tol 8.5u + 2γ(4)(1 + 8.5u)",
         params: &["q0", "omega", "t"],
-        salt: 13,
         inputs: motion_inputs::<A>,
         eval: |&(q, omega, t)| {
             let out = A::integrate(q, omega, t);
@@ -120,7 +119,6 @@ fn integrate_derivative<A: Api>() -> Def<(Q, V, f64)> {
                 h = cbrt(3E)/max(w, 1); tol h²w³/6 + (E₊ + E₋)/2h + wE + 2γ(3)w + 2ε₆₄w, \
                 E = 8.5u + 2γ(4) + 3.5u·w|t|, w = |ω|/2",
         params: &["q0", "omega", "t"],
-        salt: 15,
         inputs: fd_inputs::<A>,
         eval: |&args| {
             let r = rotation_factor_deviation(A::EPS);

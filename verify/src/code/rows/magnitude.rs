@@ -33,7 +33,6 @@ fn norm_of_q<A: Api>() -> Def<(Q,)> {
         name: "norm",
         claim: "norm(q) = |q| for q of every magnitude and at the ends of the range; tol 5u",
         params: &["q"],
-        salt: 47,
         inputs: ends_one::<A>,
         eval: |&(q,)| {
             if !(finite(&q) && norm(&q) > 0.0) {
@@ -66,7 +65,6 @@ fn norm_squared_of_q<A: Api>() -> Def<(Q,)> {
         claim: "norm_squared(q) = s² + |v|² (double-double), where it and its squares are \
                 normal; tol γ(4)",
         params: &["q"],
-        salt: 48,
         inputs: nonzero_one::<A>,
         eval: |&(q,)| {
             let (max, _, min_normal) = t_limits::<A>();
@@ -106,7 +104,6 @@ fn normalize_direction<A: Api>() -> Def<(Q,)> {
         claim: "normalize(q) = q/|q| for every finite nonzero q, subnormal and overflowing \
                 |q|² included; tol γ(4)/2 + γ(3) + u² + 2ε₆₄",
         params: &["q"],
-        salt: 40,
         inputs: extreme_one::<A>,
         eval: |&(q,)| {
             let out = A::normalize(q);
@@ -137,7 +134,6 @@ fn try_normalize_guard<A: Api>() -> Def<(Q,)> {
         claim: "try_normalize(q) is None exactly where |q| is 0 or not finite in T, else \
                 Some(normalize(q)) bit for bit",
         params: &["q"],
-        salt: 41,
         inputs: extreme_one::<A>,
         eval: |&(q,)| guarded::<A>(A::try_normalize(q), A::normalize(q), &q),
     }

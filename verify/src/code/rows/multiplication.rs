@@ -26,7 +26,6 @@ pub(in crate::code) fn mul_norm<A: Api>() -> Def<(Q, Q)> {
         name: "mul",
         claim: "|mul(a, b)| = |a||b| (unit and non-unit a, b); tol 2γ(4)",
         params: &["a", "b"],
-        salt: 1,
         inputs: general_pair::<A>,
         eval: |&(a, b)| {
             let out = A::mul(a, b);
@@ -51,7 +50,6 @@ fn left_matrix_product<A: Api>() -> Def<(Q, Q)> {
         name: "left_matrix",
         claim: "left_matrix(a)·b (faer, f64) = mul(a, b), relative to |a||b|; tol γ(4) + γ₆₄(4)",
         params: &["a", "b"],
-        salt: 2,
         inputs: general_pair::<A>,
         eval: |&(a, b)| {
             let lhs = col_to_q(&(mat4(&A::left_matrix(a)) * col4(&b)));
@@ -71,7 +69,6 @@ fn right_matrix_product<A: Api>() -> Def<(Q, Q)> {
         name: "right_matrix",
         claim: "right_matrix(b)·a (faer, f64) = mul(a, b), relative to |a||b|; tol γ(4) + γ₆₄(4)",
         params: &["a", "b"],
-        salt: 3,
         inputs: general_pair::<A>,
         eval: |&(a, b)| {
             let lhs = col_to_q(&(mat4(&A::right_matrix(b)) * col4(&a)));

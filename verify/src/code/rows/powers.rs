@@ -48,7 +48,6 @@ fn pow_minus_two<A: Api>() -> Def<(Q,)> {
         claim: "pow(q, -2) ⊗ q ⊗ q = 1 (double-double products), q of every magnitude whose \
                 |q|⁻² T holds, |q|² at the least normal number included; tol P(2)",
         params: &["q"],
-        salt: 46,
         inputs: square_range_one::<A>,
         eval: |&(q,)| {
             let k = pow2_scale(&q);
@@ -79,7 +78,6 @@ fn rotation_vector_of_minus_q<A: Api>() -> Def<(Q,)> {
         name: "to_rotation_vector",
         claim: "to_rotation_vector(q) = to_rotation_vector(-q) bit for bit",
         params: &["q"],
-        salt: 43,
         inputs: unit_one::<A>,
         eval: |&(q,)| {
             let a = A::to_rotation_vector(q);
@@ -109,7 +107,6 @@ fn rotation_vector_round_trip<A: Api>() -> Def<(Q,)> {
         claim: "|to_rotation_vector(q)| ≤ π + 23u and from_rotation_vector(to_rotation_vector(q)) \
                 = ±q, unit q; tol 29u + |η|/2",
         params: &["q"],
-        salt: 44,
         inputs: unit_one::<A>,
         eval: |&(q,)| {
             let phi = A::to_rotation_vector(q);
@@ -153,7 +150,6 @@ fn pow_zero<A: Api>() -> Def<(Q,)> {
         name: "pow",
         claim: "pow(q, 0) = identity() exactly, nonzero q; tol 0",
         params: &["q"],
-        salt: 17,
         inputs: nonzero_one::<A>,
         eval: |&(q,)| {
             let out = A::pow(q, 0.0);
@@ -171,7 +167,6 @@ fn pow_one<A: Api>() -> Def<(Q,)> {
         name: "pow",
         claim: "pow(q, 1) = q, nonzero q, relative to |q|; tol P(1) = (22.75 + 3π)u",
         params: &["q"],
-        salt: 18,
         inputs: nonzero_one::<A>,
         eval: |&(q,)| {
             let tol = pow_error(1.0, A::EPS);
@@ -214,7 +209,6 @@ fn exp_of_log<A: Api>() -> Def<(Q,)> {
         name: "exp",
         claim: "exp(log(q)) = q, nonzero q, relative to |q|; tol (18.25 + 9π + 3|ln|q||)u",
         params: &["q"],
-        salt: 19,
         inputs: nonzero_one::<A>,
         eval: |&(q,)| {
             let nq = norm(&q);
@@ -240,7 +234,6 @@ fn pow_zero_whole_range<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_zero_whole_range",
         claim: "pow(q, 0) = identity() exactly, |q| over the whole range; tol 0",
-        salt: 29,
         inputs: ends_one::<A>,
         ..pow_zero::<A>()
     }
@@ -251,7 +244,6 @@ fn pow_one_whole_range<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_one_whole_range",
         claim: "pow(q, 1) = q, |q| over the whole range, relative to |q|; tol P(1)",
-        salt: 30,
         inputs: ends_one::<A>,
         ..pow_one::<A>()
     }
@@ -265,7 +257,6 @@ fn exp_of_log_whole_range<A: Api>() -> Def<(Q,)> {
         name: "log",
         claim: "exp(log(q)) = q, |q| over the whole range, relative to |q|; \
                 tol (18.25 + 9π + 3|ln|q||)u",
-        salt: 31,
         inputs: ends_one::<A>,
         ..exp_of_log::<A>()
     }
@@ -291,7 +282,6 @@ fn log_reference<A: Api>() -> Def<(Q,)> {
         claim: "log(q) = (ln|q|, atan2(|v|, s) v/|v|) from q scaled exactly (f64), |q| over \
                 the whole range and at its ends; tol (3|ln|q|| + 14.75 + 5.5π)u + reference",
         params: &["q"],
-        salt: 45,
         inputs: ends_one::<A>,
         eval: |&(q,)| {
             if !(finite(&q) && norm(&q) > 0.0) {
@@ -334,7 +324,6 @@ fn pow_norm<A: Api>() -> Def<(Q, f64)> {
         name: "pow",
         claim: "|pow(q, t)| = 1 for unit q, t in [-50, 50]; tol |t||η|/2 + 5u|t| + 9.5u",
         params: &["q", "t"],
-        salt: 20,
         inputs: || {
             let hard = pairs(
                 &unit_s::<A>(),
@@ -373,7 +362,6 @@ fn pow_add<A: Api>() -> Def<(Q, f64, f64)> {
                 tol P(a) + P(b) + P(a+b) + 2γ(4) + u|a+b|(|ln|q|| + π), \
                 P(t) = |t|(6.25 + 3π)u + 9.5u",
         params: &["q", "a", "b"],
-        salt: 21,
         inputs: || {
             let hard = triples(
                 &nonzero_s::<A>(),

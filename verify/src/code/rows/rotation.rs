@@ -29,7 +29,6 @@ fn rotate_norm<A: Api>() -> Def<(Q, V)> {
         name: "rotate",
         claim: "|rotate(q, p)| = |p| for unit q, relative to |p|; tol √3(4γ(3) + 5γ(2)) + 2|η|",
         params: &["q", "p"],
-        salt: 4,
         inputs: rotation_inputs::<A>,
         eval: |&(q, p)| {
             let out = A::rotate(q, p);
@@ -60,7 +59,6 @@ fn rotate_sandwich<A: Api>() -> Def<(Q, V)> {
         claim: "rotate(q, p) = q ⊗ (0, p) ⊗ q* (Hamilton product written out, double-double), \
                 relative to |p|; tol √3(4γ(3) + 5γ(2))(1 + |η|)",
         params: &["q", "p"],
-        salt: 36,
         inputs: rotation_inputs::<A>,
         eval: |&(q, p)| sandwich::<A>(A::rotate(q, p), rotation_reference::<A>(&q, &p), &q, &p),
     }
@@ -90,7 +88,6 @@ fn rotate_inverse_sandwich<A: Api>() -> Def<(Q, V)> {
         claim: "rotate_inverse(q, p) = q* ⊗ (0, p) ⊗ q (double-double), relative to |p|; \
                 tol √3(4γ(3) + 5γ(2))(1 + |η|)",
         params: &["q", "p"],
-        salt: 42,
         inputs: rotation_inputs::<A>,
         eval: |&(q, p)| {
             let want = rotation_reference::<A>(&conjugate_stored::<A>(&q), &p);

@@ -41,7 +41,6 @@ fn rotation_matrix_applies_the_rotation<A: Api>() -> Def<(Q, V)> {
         claim: "to_rotation_matrix(q)·p = q ⊗ (0, p) ⊗ q* (double-double), relative to |p|; \
                 tol 15u(1 + 2|η|)",
         params: &["q", "p"],
-        salt: 37,
         inputs: rotation_inputs::<A>,
         eval: |&(q, p)| {
             let r = A::to_rotation_matrix(q);
@@ -77,7 +76,6 @@ fn rotation_matrix_orthogonal<A: Api>() -> Def<(Q,)> {
         claim: "R Rᵀ = I for R = to_rotation_matrix(q), unit q (faer, f64), max entry; \
                 tol 2√3·5u + γ₆₄(3) + 4|η|",
         params: &["q"],
-        salt: 5,
         inputs: unit_one::<A>,
         eval: |&(q,)| {
             let r = mat3(&A::to_rotation_matrix(q));
@@ -116,7 +114,6 @@ fn rotation_matrix_determinant<A: Api>() -> Def<(Q,)> {
         claim: "det R = 1 for R = to_rotation_matrix(q), unit q (faer LU, f64); \
                 tol 3√3·5u + 36√3 γ₆₄(3) + γ₆₄(2) + 4|η|",
         params: &["q"],
-        salt: 6,
         inputs: unit_one::<A>,
         eval: |&(q,)| {
             let r = mat3(&A::to_rotation_matrix(q));
@@ -155,7 +152,6 @@ fn rotation_matrix_axis<A: Api>() -> Def<(Q,)> {
                 f64) is ±v/|v|, unit q with |v| >= 1e-3 (smaller: undefined); \
                 tol (π/2)‖E‖/(2|v| - 2‖E‖) + 3ε₆₄, ‖E‖ = 15u + 90u₆₄",
         params: &["q"],
-        salt: 7,
         inputs: unit_one::<A>,
         eval: |&(q,)| {
             let v = vector_part::<A>(&q);

@@ -56,7 +56,6 @@ fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
         claim: "|slerp(q1, q2, λ)| = 1 for unit q1, q2, λ in [-3, 4); \
                 tol |η1|/2 + 5.5u + 2γ(4)",
         params: &["q1", "q2", "lambda"],
-        salt: 22,
         inputs: slerp_inputs::<A>,
         eval: |&(q1, q2, lambda)| {
             let out = A::slerp(q1, q2, lambda);
@@ -80,7 +79,6 @@ fn slerp_start<A: Api>() -> Def<(Q, Q)> {
         name: "slerp",
         claim: "slerp(q1, q2, 0) = q1 exactly; tol 0",
         params: &["q1", "q2"],
-        salt: 25,
         inputs: unit_pair_inputs::<A>,
         eval: |&(q1, q2)| {
             let out = A::slerp(q1, q2, 0.0);
@@ -102,7 +100,6 @@ fn slerp_end<A: Api>() -> Def<(Q, Q)> {
         name: "slerp",
         claim: "slerp(q1, q2, 1) = q2; tol (|η1| + |η2|)/2 + 4γ(4) + (8 + π)u",
         params: &["q1", "q2"],
-        salt: 26,
         inputs: unit_pair_inputs::<A>,
         eval: |&(q1, q2)| {
             let out = A::slerp(q1, q2, 1.0);
@@ -150,7 +147,6 @@ pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
                 λ in [-2, 3); tol |λ1-λ2|(2γ(4) + (2.5 + π)u + 2ε₆₄) \
                 + Σ(4u + |λi|πu + 2γ(4)) + 2ε₆₄",
         params: &["q1", "q2", "lambda1", "lambda2"],
-        salt: 27,
         inputs: rate_inputs::<A>,
         eval: |&(q1, q2, l1, l2)| {
             let p1 = A::slerp(q1, q2, l1);
@@ -190,7 +186,6 @@ fn slerp_at_plus_minus<A: Api>() -> Def<(Q, f64)> {
         name: "slerp",
         claim: "slerp is finite for q2 = ±q1, and slerp(q1, q1, λ) = q1 exactly; tol 0",
         params: &["q1", "lambda"],
-        salt: 28,
         inputs: plus_minus_inputs::<A>,
         eval: |&(q1, lambda)| {
             let a = A::slerp(q1, q1, lambda);
@@ -260,7 +255,6 @@ fn slerp_shortest_norm<A: Api>() -> Def<(Q, Q, f64)> {
                 (W₁²|η1| + W₂²|η2|)/2 + |W₁W₂|(γ(4) + (|η1| + |η2|)/2) \
                 + (8.5 + 2(|W₁| + |W₂|))u, W the exact weights",
         params: &["q1", "q2", "lambda"],
-        salt: 23,
         inputs: slerp_inputs::<A>,
         eval: |&(q1, q2, lambda)| {
             let out = A::slerp_shortest(q1, q2, lambda);
@@ -294,7 +288,6 @@ fn slerp_shortest_at_plus_minus<A: Api>() -> Def<(Q, f64)> {
         claim: "slerp_shortest(q1, ±q1, λ) = q1; tol (|λ(λ-1)|(|η1| + γ(4))·1.001 \
                 + (3 + 2(|1-λ| + |λ|))u)|q1|",
         params: &["q1", "lambda"],
-        salt: 24,
         inputs: plus_minus_inputs::<A>,
         eval: |&(q1, lambda)| {
             let b = A::slerp_shortest(q1, q1, lambda);
@@ -322,7 +315,6 @@ fn slerp_shortest_start<A: Api>() -> Def<(Q, Q)> {
         name: "slerp_shortest",
         claim: "slerp_shortest(q1, q2, 0) = q1 exactly; tol 0",
         params: &["q1", "q2"],
-        salt: 32,
         inputs: unit_pair_inputs::<A>,
         eval: |&(q1, q2)| {
             let out = A::slerp_shortest(q1, q2, 0.0);
@@ -346,7 +338,6 @@ fn slerp_shortest_end<A: Api>() -> Def<(Q, Q)> {
         claim: "slerp_shortest(q1, q2, 1) = σq2, σ = -1 where dot(q1, q2) < 0; \
                 tol (18 + π)u·max(|q1|, |q2|)",
         params: &["q1", "q2"],
-        salt: 33,
         inputs: unit_pair_inputs::<A>,
         eval: |&(q1, q2)| {
             let out = A::slerp_shortest(q1, q2, 1.0);
@@ -384,7 +375,6 @@ fn slerp_shortest_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
                 λ in [-2, 3), for sin²Θ ≥ 64δ; tol |λ1-λ2|Θ·2u + (|λ1|+|λ2|)Θu + \
                 |g-1||B₁| + |ε||B₂| + Σ(3u + 2u|W₁| + 7.5u|W₂|) + 2ε₆₄(1 + |λ1-λ2|)",
         params: &["q1", "q2", "lambda1", "lambda2"],
-        salt: 34,
         inputs: rate_inputs::<A>,
         eval: |&(q1, q2, l1, l2)| {
             let q2s = shortest_partner::<A>(q1, q2);
@@ -454,7 +444,6 @@ fn slerp_shortest_close<A: Api>() -> Def<(Q, Q, f64)> {
                 + (|λ(λ²-1)|δ/3 + 8.5u|λ|)(Θ + (|η1| + |η2|)/2) + u(|W₁| + |W₂| + 1) \
                 + 2ε₆₄(|W₁| + |W₂|)",
         params: &["q1", "q2", "lambda"],
-        salt: 35,
         inputs: slerp_inputs::<A>,
         eval: |&(q1, q2, lambda)| {
             let q2s = shortest_partner::<A>(q1, q2);

@@ -62,7 +62,6 @@ fn step_norm<A: Api>() -> Def<(Q, V, f64)> {
         claim: "|step(q, ω, h)| = |q|, ω h from 0 to 1e9; tol 14u·m² + 2γ(3)m + u, \
                 m = min(2, 2|sin(x/2)| + 3.5u·x) + 16u, x = h|ω|/2",
         params: &["q", "omega", "h"],
-        salt: 12,
         inputs: motion_inputs::<A>,
         eval: |&(q, omega, h)| {
             let out = A::step(q, omega, h);
@@ -94,7 +93,6 @@ fn step_equals_integrate<A: Api>() -> Def<(Q, V, f64)> {
         claim: "step(q, ω, h) = integrate(q, ω, h), componentwise relative to |q|; \
                 tol 15.1u + γ(4) + γ(3)m + u",
         params: &["q", "omega", "h"],
-        salt: 14,
         inputs: motion_inputs::<A>,
         eval: |&(q, omega, h)| {
             let a = A::step(q, omega, h);
@@ -123,7 +121,6 @@ fn step_derivative<A: Api>() -> Def<(Q, V, f64)> {
                 the same step size and tolerance as for integrate, with \
                 E = 16u + 2γ(3)(2 + 16u) + u + 3.5u·w|h|",
         params: &["q", "omega", "h"],
-        salt: 16,
         inputs: fd_inputs::<A>,
         eval: |&args| {
             let u = A::EPS / 2.0;

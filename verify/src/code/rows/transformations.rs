@@ -25,7 +25,6 @@ fn conjugate_exactly<A: Api>() -> Def<(Q,)> {
         claim: "conjugate(q) and unit_inverse(q) are (s, -v) bit for bit, NaN and infinite \
                 components included",
         params: &["q"],
-        salt: 49,
         inputs: extreme_one::<A>,
         eval: |&(q,)| {
             let want = conjugate_stored::<A>(&q);
@@ -64,7 +63,6 @@ fn inverse_times_q<A: Api>() -> Def<(Q,)> {
         claim: "inverse(q) ⊗ q = 1 (double-double product), q of every magnitude and at the \
                 ends of the range; tol γ(7) + (least subnormal)|q|",
         params: &["q"],
-        salt: 38,
         inputs: ends_one::<A>,
         eval: |&(q,)| {
             let inv = A::inverse(q);
@@ -94,7 +92,6 @@ fn try_inverse_guard<A: Api>() -> Def<(Q,)> {
         claim: "try_inverse(q) is None exactly where |q| is 0 or not finite in T, else \
                 Some(inverse(q)) bit for bit",
         params: &["q"],
-        salt: 39,
         inputs: extreme_one::<A>,
         eval: |&(q,)| guarded::<A>(A::try_inverse(q), A::inverse(q), &q),
     }
