@@ -10,7 +10,11 @@
 //! cut-off sqrt(ε): near the excluded set the formulas are ill-conditioned, and their rounding
 //! error, though far below any real discrepancy, can exceed the strict bound.
 
-use quatspec_core::Type;
+use quatspec_core::expand::Expanded;
+use quatspec_core::{Layout, Spec, Type};
+
+use crate::numeric::{compare, Mode};
+use crate::Options;
 
 /// Accepts a case (arguments in mathematical order), possibly after projecting it.
 pub type Apply = Box<dyn Fn(&mut [Vec<f64>]) -> bool>;
@@ -167,4 +171,71 @@ pub fn catalogue(params: &[(String, Type, bool)]) -> Vec<Condition> {
         });
     }
     out
+}
+
+/// The tolerance of a re-run of a check under a condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Cutoff {
+    /// The check's own rounding bound.
+    Rounding,
+    /// sqrt(ε): whether the statement holds mathematically there.
+    SqrtEps,
+}
+
+/// The least restrictive condition of the catalogue under which the comparison has no failure
+/// (on at least a tenth of the cases, and 50 at the least, so that it is not vacuous): of the
+/// filters the one that accepts the most cases, within the check's rounding bound where one gets
+/// there, else within sqrt(ε); a projection only where no filter does.
+pub(crate) fn holds_when(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    lhs: &Expanded,
+    rhs: &Expanded,
+    mode: Mode,
+    opts: &Options,
+) -> Option<String> {
+    let e = &spec.entries[idx];
+    let params: Vec<(String, Type, bool)> = e
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.name.clone(), p.ty, e.unit.contains(&i)))
+        .collect();
+    let need = (opts.cases / 10).max(50);
+    let catalogue = catalogue(&params);
+    // (defined cases, condition) for every condition under which the statement holds, within
+    // the check's own rounding bound and within sqrt(ε) (where the formulas are ill-conditioned
+    // next to the excluded set the first can fail a true statement).
+    let holding = |cutoff: Cutoff| -> Vec<(usize, &Condition)> {
+        catalogue
+            .iter()
+            .filter_map(|c| {
+                let st = compare(spec, idx, layout, lhs, rhs, mode, opts, Some((c, cutoff)));
+                let defined = st.accepted - st.undefined;
+                (st.failures == 0 && defined >= need).then_some((defined, c))
+            })
+            .collect()
+    };
+    let strict = holding(Cutoff::Rounding);
+    let loose = holding(Cutoff::SqrtEps);
+    // The widest filter (strict, then loose), else the first projection (likewise).
+    let widest_filter = |h: &[(usize, &Condition)]| {
+        h.iter()
+            .filter(|(_, c)| !c.projects)
+            .fold(None, |best: Option<&(usize, &Condition)>, x| match best {
+                Some(b) if b.0 >= x.0 => Some(b),
+                _ => Some(x),
+            })
+            .map(|(_, c)| c.text.clone())
+    };
+    let projection = |h: &[(usize, &Condition)]| {
+        h.iter()
+            .find(|(_, c)| c.projects)
+            .map(|(_, c)| c.text.clone())
+    };
+    widest_filter(&strict)
+        .or_else(|| widest_filter(&loose))
+        .or_else(|| projection(&strict))
+        .or_else(|| projection(&loose))
 }

@@ -1,0 +1,185 @@
+//! The spec's own statements, checked on its expansions: each `#[equals(..)]` claim (proved
+//! exactly where a proof is conclusive, and numerically on both layouts), and each literal
+//! form `name_as_written` against its public function `name`.
+
+use quatspec_core::expand::{expand_entry, expand_many, expand_with};
+use quatspec_core::model::{EntryKind, TExpr, TKind};
+use quatspec_core::{Layout, Spec, Type};
+
+use crate::numeric::{numeric_check, Mode};
+use crate::{exact, Check, Options, Scalar, Status};
+
+/// The checks of every claim and literal form of the spec, entry by entry.
+pub(crate) fn checks(spec: &Spec, opts: &Options) -> Vec<Check> {
+    let mut out = Vec::new();
+    for (idx, e) in spec.entries.iter().enumerate() {
+        for claim in &e.claims {
+            claim_checks(spec, idx, claim, opts, &mut out);
+        }
+        if e.kind == EntryKind::Literal {
+            literal_form_checks(spec, idx, opts, &mut out);
+        }
+    }
+    out
+}
+
+/// The entry equals its `#[equals(..)]` expression `claim`: on each layout the exact check,
+/// where it is conclusive, then the numeric one.
+fn claim_checks(spec: &Spec, idx: usize, claim: &TExpr, opts: &Options, out: &mut Vec<Check>) {
+    let e = &spec.entries[idx];
+    let table = e.kind == EntryKind::Literal
+        || depends_on_literal(spec, &e.body, &mut vec![idx])
+        || depends_on_literal(spec, claim, &mut vec![idx]);
+    for layout in Layout::ALL {
+        let lhs = expand_entry(spec, idx, layout);
+        let rhs = expand_with(spec, idx, layout, claim);
+        let text = format!("{} equals {}", e.name, claim_text(spec, e, claim));
+        let exact = exact_check(spec, idx, layout, claim, table, &text);
+        let numeric = numeric_check(
+            spec,
+            idx,
+            layout,
+            &lhs,
+            &rhs,
+            Mode::Values,
+            table,
+            text,
+            opts,
+        );
+        if let Some(mut c) = exact {
+            c.holds_when.clone_from(&numeric.holds_when);
+            // A polynomial that is not zero is nonzero almost everywhere, so the numeric
+            // check of the same claim has a counterexample to show.
+            c.counterexample.clone_from(&numeric.counterexample);
+            out.push(c);
+        }
+        out.push(numeric);
+    }
+}
+
+/// The literal form `name_as_written` (entry `idx`) agrees with the public `name` where the
+/// literal form is defined, and is defined wherever `name` is: statements of the table.
+fn literal_form_checks(spec: &Spec, idx: usize, opts: &Options, out: &mut Vec<Check>) {
+    let e = &spec.entries[idx];
+    let Some(public) = e.name.strip_suffix("_as_written") else {
+        return;
+    };
+    let Some(pidx) = spec.index_of(public) else {
+        return;
+    };
+    let p = &spec.entries[pidx];
+    let same_sig = p.kind == EntryKind::Public
+        && p.ret == e.ret
+        && p.params
+            .iter()
+            .map(|x| x.ty)
+            .eq(e.params.iter().map(|x| x.ty));
+    if !same_sig {
+        return;
+    }
+    for layout in Layout::ALL {
+        let lhs = expand_entry(spec, idx, layout);
+        let rhs = expand_entry(spec, pidx, layout);
+        // Where the table's form disagrees or has no value it is the table's form that fails:
+        // the generated function is checked on its own elsewhere.
+        for (mode, claim) in [
+            (
+                Mode::ValuesWhereLhsFinite,
+                "agrees with the generated {} where it is finite",
+            ),
+            (
+                Mode::LhsFiniteWhereRhsFinite,
+                "is finite wherever the generated {} is",
+            ),
+        ] {
+            let claim = format!("the table's {} {}", e.name, claim.replace("{}", public));
+            out.push(numeric_check(
+                spec, idx, layout, &lhs, &rhs, mode, true, claim, opts,
+            ));
+        }
+    }
+}
+
+pub(crate) fn param_kinds(e: &quatspec_core::Entry) -> Vec<(Type, bool)> {
+    e.params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.ty, e.unit.contains(&i)))
+        .collect()
+}
+
+/// The exact comparison of an entry with one of its claims, where it is conclusive.
+fn exact_check(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    claim: &TExpr,
+    table: bool,
+    text: &str,
+) -> Option<Check> {
+    let e = &spec.entries[idx];
+    let (g, outs) = expand_many(spec, idx, layout, &[&e.body, claim]);
+    let status = match exact::compare(&g, &outs[0], &outs[1], &param_kinds(e), layout) {
+        exact::Exact::Proved => Status::Proved,
+        exact::Exact::Differs { atoms: false } if table => Status::Finding,
+        exact::Exact::Differs { atoms: false } => Status::Failed,
+        _ => return None,
+    };
+    Some(Check {
+        row: e.row.unwrap_or(0),
+        layout,
+        name: e.name.clone(),
+        scalar: Scalar::Exact,
+        claim: text.to_string(),
+        status,
+        cases: 1,
+        undefined: 0,
+        failures: usize::from(status != Status::Proved),
+        max_error: 0.0,
+        tolerance: 0.0,
+        counterexample: None,
+        holds_when: None,
+    })
+}
+
+fn claim_text(spec: &Spec, e: &quatspec_core::Entry, claim: &TExpr) -> String {
+    // The claim as written is in the spec source at the claim's position.
+    let line = spec
+        .source
+        .lines()
+        .nth(claim.pos.line.saturating_sub(1))
+        .unwrap_or("");
+    let text: String = line.chars().skip(claim.pos.col.saturating_sub(1)).collect();
+    let text = text.trim_end();
+    let text = text.strip_suffix(")]").unwrap_or(text);
+    if text.is_empty() {
+        format!("its claim at line {}", claim.pos.line)
+    } else {
+        let _ = e;
+        text.to_string()
+    }
+}
+
+fn depends_on_literal(spec: &Spec, expr: &TExpr, seen: &mut Vec<usize>) -> bool {
+    let mut found = false;
+    visit(expr, &mut |e| {
+        if let TKind::Call(i, _) = &e.kind {
+            if !seen.contains(i) {
+                seen.push(*i);
+                let callee = &spec.entries[*i];
+                if callee.kind == EntryKind::Literal || depends_on_literal(spec, &callee.body, seen)
+                {
+                    found = true;
+                }
+            }
+        }
+    });
+    found
+}
+
+fn visit(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
+    f(e);
+    for c in e.children() {
+        visit(c, f);
+    }
+}

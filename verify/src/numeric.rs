@@ -1,0 +1,183 @@
+//! Numeric comparison of two expansions of the spec in f64, on the hard and random cases of
+//! [`crate::cases`], and the check it makes: passed, failed, or a finding of the table with
+//! where it does hold ([`crate::conditions::holds_when`]).
+
+use quatspec_core::eval::eval;
+use quatspec_core::expand::Expanded;
+use quatspec_core::{Layout, Spec, Type};
+
+use crate::cases::{store, Cases};
+use crate::conditions::{self, holds_when, Cutoff};
+use crate::{enough_defined, error, with_defined_note};
+use crate::{Check, Counterexample, Input, Options, Scalar, Status};
+
+/// The number of arithmetic nodes an output needs: the length of the longest chain of
+/// roundings is at most this.
+fn op_nodes(x: &Expanded) -> usize {
+    let reach = x.graph.reachable(&x.outputs);
+    x.graph
+        .nodes()
+        .iter()
+        .zip(reach)
+        .filter(|(n, r)| *r && !n.is_leaf())
+        .count()
+}
+
+/// What a numeric comparison of two expansions measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Mode {
+    /// Their values; a case where the left side is not finite and the right one NaN is
+    /// undefined.
+    Values,
+    /// Their values where the left side is finite (a literal form against its function).
+    ValuesWhereLhsFinite,
+    /// Only whether the left side is finite wherever the right one is: a literal form that is
+    /// 0/0 or overflows where its function has a value fails on that part of its domain.
+    LhsFiniteWhereRhsFinite,
+}
+
+/// What one comparison found.
+pub(crate) struct Stats {
+    pub cases: usize,
+    /// Cases a condition accepted (all of them without one).
+    pub accepted: usize,
+    pub undefined: usize,
+    pub failures: usize,
+    pub max_error: f64,
+    pub tolerance: f64,
+    pub counterexample: Option<Counterexample>,
+}
+
+/// Compares two expansions of the same parameters on the cases, restricted by `cond` if given
+/// (then with the cut-off sqrt(ε) of [`conditions`]).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn compare(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    lhs: &Expanded,
+    rhs: &Expanded,
+    mode: Mode,
+    opts: &Options,
+    cond: Option<(&conditions::Condition, Cutoff)>,
+) -> Stats {
+    let e = &spec.entries[idx];
+    let params: Vec<(Type, bool)> = e
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.ty, e.unit.contains(&i)))
+        .collect();
+    // A forward error bound for a chain of n roundings of unit-scale values is about n·ε; the
+    // two sides are independent chains, so their difference is bounded by (n_lhs + n_rhs)·ε.
+    let tolerance = match cond {
+        None | Some((_, Cutoff::Rounding)) => {
+            (op_nodes(lhs) + op_nodes(rhs)).max(1) as f64 * f64::EPSILON
+        }
+        Some((_, Cutoff::SqrtEps)) => f64::EPSILON.sqrt(),
+    };
+    let mut cases = Cases::new(spec, opts.seed ^ (idx as u64) << 8 ^ layout as u64);
+    let (mut accepted, mut undefined, mut failures, mut max_error) = (0, 0, 0, 0.0f64);
+    let mut cex = None;
+    let total = Cases::SPECIAL + opts.cases;
+    for k in 0..total {
+        let mut args = cases.args(&params, k);
+        if let Some((c, _)) = cond {
+            if !(c.apply)(&mut args) {
+                continue;
+            }
+        }
+        accepted += 1;
+        let stored: Vec<Vec<f64>> = args
+            .iter()
+            .zip(&params)
+            .map(|(a, (ty, _))| store(layout, *ty, a))
+            .collect();
+        let a = eval(&lhs.graph, &lhs.outputs, &stored);
+        let b = eval(&rhs.graph, &rhs.outputs, &stored);
+        let a_undefined = a.iter().any(|x| !x.is_finite());
+        let err = match mode {
+            Mode::Values if a_undefined && b.iter().any(|x| x.is_nan()) => None,
+            Mode::Values => Some(error(&a, &b)),
+            Mode::ValuesWhereLhsFinite if a_undefined => None,
+            Mode::ValuesWhereLhsFinite => Some(error(&a, &b)),
+            Mode::LhsFiniteWhereRhsFinite if b.iter().any(|x| !x.is_finite()) => None,
+            Mode::LhsFiniteWhereRhsFinite => Some(if a_undefined { f64::INFINITY } else { 0.0 }),
+        };
+        let Some(err) = err else {
+            undefined += 1;
+            continue;
+        };
+        max_error = max_error.max(err);
+        if err > tolerance {
+            failures += 1;
+            if cex.is_none() {
+                cex = Some(Counterexample {
+                    inputs: e
+                        .params
+                        .iter()
+                        .zip(&stored)
+                        .map(|(p, v)| Input {
+                            name: p.name.clone(),
+                            ty: p.ty,
+                            values: v.clone(),
+                        })
+                        .collect(),
+                    lhs: a,
+                    rhs: b,
+                });
+            }
+        }
+    }
+    Stats {
+        cases: total,
+        accepted,
+        undefined,
+        failures,
+        max_error,
+        tolerance,
+        counterexample: cex,
+    }
+}
+
+/// A numeric check of the spec's expansions, `lhs` against `rhs`: a failure is a finding when
+/// `table` (a statement of the table), a failed check of the project's code otherwise; a
+/// finding says where the statement does hold.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn numeric_check(
+    spec: &Spec,
+    idx: usize,
+    layout: Layout,
+    lhs: &Expanded,
+    rhs: &Expanded,
+    mode: Mode,
+    table: bool,
+    claim: String,
+    opts: &Options,
+) -> Check {
+    let e = &spec.entries[idx];
+    let st = compare(spec, idx, layout, lhs, rhs, mode, opts, None);
+    let status = match (st.failures, table) {
+        (0, _) if enough_defined(st.cases, st.undefined) => Status::Passed,
+        (0, _) => Status::Failed,
+        (_, true) => Status::Finding,
+        (_, false) => Status::Failed,
+    };
+    Check {
+        row: e.row.unwrap_or(0),
+        layout,
+        name: e.name.clone(),
+        scalar: Scalar::F64,
+        claim: with_defined_note(claim, st.cases, st.undefined),
+        status,
+        cases: st.cases,
+        undefined: st.undefined,
+        failures: st.failures,
+        max_error: st.max_error,
+        tolerance: st.tolerance,
+        counterexample: st.counterexample,
+        holds_when: (status == Status::Finding)
+            .then(|| holds_when(spec, idx, layout, lhs, rhs, mode, opts))
+            .flatten(),
+    }
+}
