@@ -92,17 +92,15 @@ fn random(ty: Type, is_unit: bool, r: &mut Rng) -> Vec<f64> {
 }
 
 /// Generates argument values for an entry: case `k` of `n`.
-pub struct Cases<'a> {
-    spec: &'a Spec,
+pub struct Cases {
     rotation: Expanded,
     rng: Rng,
 }
 
-impl<'a> Cases<'a> {
-    pub fn new(spec: &'a Spec, seed: u64) -> Cases<'a> {
+impl Cases {
+    pub fn new(spec: &Spec, seed: u64) -> Cases {
         let idx = spec.index_of("to_rotation_matrix").unwrap_or(0);
         Cases {
-            spec,
             rotation: expand_entry(spec, idx, Layout::Sv),
             rng: Rng::new(seed),
         }
@@ -204,10 +202,6 @@ impl<'a> Cases<'a> {
                 }
             })
             .collect()
-    }
-
-    pub fn spec(&self) -> &Spec {
-        self.spec
     }
 }
 

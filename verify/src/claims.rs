@@ -33,7 +33,7 @@ fn claim_checks(spec: &Spec, idx: usize, claim: &TExpr, opts: &Options, out: &mu
     for layout in Layout::ALL {
         let lhs = expand_entry(spec, idx, layout);
         let rhs = expand_with(spec, idx, layout, claim);
-        let text = format!("{} equals {}", e.name, claim_text(spec, e, claim));
+        let text = format!("{} equals {}", e.name, claim_text(spec, claim));
         let exact = exact_check(spec, idx, layout, claim, table, &text);
         let numeric = numeric_check(
             spec,
@@ -142,8 +142,8 @@ fn exact_check(
     })
 }
 
-fn claim_text(spec: &Spec, e: &quatspec_core::Entry, claim: &TExpr) -> String {
-    // The claim as written is in the spec source at the claim's position.
+/// The claim as written: the spec source at the claim's position.
+fn claim_text(spec: &Spec, claim: &TExpr) -> String {
     let line = spec
         .source
         .lines()
@@ -155,11 +155,12 @@ fn claim_text(spec: &Spec, e: &quatspec_core::Entry, claim: &TExpr) -> String {
     if text.is_empty() {
         format!("its claim at line {}", claim.pos.line)
     } else {
-        let _ = e;
         text.to_string()
     }
 }
 
+/// Whether `expr` calls a literal entry, directly or through the entries it calls (`seen`: the
+/// entries already visited).
 fn depends_on_literal(spec: &Spec, expr: &TExpr, seen: &mut Vec<usize>) -> bool {
     let mut found = false;
     visit(expr, &mut |e| {
@@ -177,6 +178,7 @@ fn depends_on_literal(spec: &Spec, expr: &TExpr, seen: &mut Vec<usize>) -> bool 
     found
 }
 
+/// Calls `f` on `e` and on every expression below it.
 fn visit(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
     f(e);
     for c in e.children() {

@@ -21,7 +21,7 @@ mod layout_proofs;
 mod numeric;
 pub mod report;
 
-use quatspec_core::{Spec, Type};
+use quatspec_core::Spec;
 
 pub use layout_proofs::layout_proofs;
 pub use quatspec_core::report::{Check, Counterexample, Input, Report, Scalar, Status};
@@ -92,11 +92,6 @@ pub fn with_defined_note(claim: String, cases: usize, undefined: usize) -> Strin
 /// Whether any check of the generated code failed.
 pub fn any_failed(checks: &[Check]) -> bool {
     checks.iter().any(|c| c.status == Status::Failed)
-}
-
-/// The types of an entry's parameters, for reports.
-pub fn type_name(t: Type) -> &'static str {
-    t.name()
 }
 
 #[cfg(test)]
