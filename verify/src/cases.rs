@@ -3,7 +3,7 @@
 //! them out.
 
 use quatspec_core::expand::{expand_entry, Expanded};
-use quatspec_core::{Layout, Spec, Type};
+use quatspec_core::{Entry, Layout, Spec, Type};
 
 /// A deterministic generator (splitmix64).
 pub struct Rng(u64);
@@ -203,6 +203,16 @@ impl Cases {
             })
             .collect()
     }
+}
+
+/// The kinds of an entry's parameters as [`Cases::args`] takes them: the type, and whether the
+/// entry takes the parameter to be unit.
+pub fn param_kinds(e: &Entry) -> Vec<(Type, bool)> {
+    e.params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.ty, e.unit.contains(&i)))
+        .collect()
 }
 
 /// Lays out a value of type `ty`, given in mathematical order, for `layout`.

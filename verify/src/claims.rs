@@ -4,9 +4,10 @@
 
 use quatspec_core::expand::{expand_entry, expand_many, expand_with};
 use quatspec_core::model::{EntryKind, TExpr, TKind};
-use quatspec_core::{Layout, Spec, Type};
+use quatspec_core::{Layout, Spec};
 
-use crate::numeric::{numeric_check, Mode};
+use crate::cases::param_kinds;
+use crate::numeric::{Comparison, Mode};
 use crate::{exact, Check, Options, Scalar, Status};
 
 /// The checks of every claim and literal form of the spec, entry by entry.
@@ -35,17 +36,15 @@ fn claim_checks(spec: &Spec, idx: usize, claim: &TExpr, opts: &Options, out: &mu
         let rhs = expand_with(spec, idx, layout, claim);
         let text = format!("{} equals {}", e.name, claim_text(spec, claim));
         let exact = exact_check(spec, idx, layout, claim, table, &text);
-        let numeric = numeric_check(
+        let numeric = Comparison {
             spec,
             idx,
             layout,
-            &lhs,
-            &rhs,
-            Mode::Values,
-            table,
-            text,
-            opts,
-        );
+            lhs: &lhs,
+            rhs: &rhs,
+            mode: Mode::Values,
+        }
+        .check(table, text, opts);
         if let Some(mut c) = exact {
             c.holds_when.clone_from(&numeric.holds_when);
             // A polynomial that is not zero is nonzero almost everywhere, so the numeric
@@ -93,19 +92,17 @@ fn literal_form_checks(spec: &Spec, idx: usize, opts: &Options, out: &mut Vec<Ch
             ),
         ] {
             let claim = format!("the table's {} {}", e.name, claim.replace("{}", public));
-            out.push(numeric_check(
-                spec, idx, layout, &lhs, &rhs, mode, true, claim, opts,
-            ));
+            let comparison = Comparison {
+                spec,
+                idx,
+                layout,
+                lhs: &lhs,
+                rhs: &rhs,
+                mode,
+            };
+            out.push(comparison.check(true, claim, opts));
         }
     }
-}
-
-pub(crate) fn param_kinds(e: &quatspec_core::Entry) -> Vec<(Type, bool)> {
-    e.params
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (p.ty, e.unit.contains(&i)))
-        .collect()
 }
 
 /// The exact comparison of an entry with one of its claims, where it is conclusive.

@@ -10,10 +10,10 @@
 //! cut-off sqrt(ε): near the excluded set the formulas are ill-conditioned, and their rounding
 //! error, though far below any real discrepancy, can exceed the strict bound.
 
-use quatspec_core::expand::Expanded;
-use quatspec_core::{Layout, Spec, Type};
+use quatspec_core::Type;
 
-use crate::numeric::{compare, Mode};
+use crate::cases::param_kinds;
+use crate::numeric::Comparison;
 use crate::Options;
 
 /// Accepts a case (arguments in mathematical order), possibly after projecting it.
@@ -186,21 +186,13 @@ pub(crate) enum Cutoff {
 /// (on at least a tenth of the cases, and 50 at the least, so that it is not vacuous): of the
 /// filters the one that accepts the most cases, within the check's rounding bound where one gets
 /// there, else within sqrt(ε); a projection only where no filter does.
-pub(crate) fn holds_when(
-    spec: &Spec,
-    idx: usize,
-    layout: Layout,
-    lhs: &Expanded,
-    rhs: &Expanded,
-    mode: Mode,
-    opts: &Options,
-) -> Option<String> {
-    let e = &spec.entries[idx];
+pub(crate) fn holds_when(comparison: &Comparison, opts: &Options) -> Option<String> {
+    let e = &comparison.spec.entries[comparison.idx];
     let params: Vec<(String, Type, bool)> = e
         .params
         .iter()
-        .enumerate()
-        .map(|(i, p)| (p.name.clone(), p.ty, e.unit.contains(&i)))
+        .zip(param_kinds(e))
+        .map(|(p, (ty, unit))| (p.name.clone(), ty, unit))
         .collect();
     let need = (opts.cases / 10).max(50);
     let catalogue = catalogue(&params);
@@ -211,7 +203,7 @@ pub(crate) fn holds_when(
         catalogue
             .iter()
             .filter_map(|c| {
-                let st = compare(spec, idx, layout, lhs, rhs, mode, opts, Some((c, cutoff)));
+                let st = comparison.run(opts, Some((c, cutoff)));
                 let defined = st.accepted - st.undefined;
                 (st.failures == 0 && defined >= need).then_some((defined, c))
             })

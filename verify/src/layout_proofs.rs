@@ -8,7 +8,7 @@ use quatspec_core::graph::{Graph, Id, Node};
 use quatspec_core::model::EntryKind;
 use quatspec_core::{Layout, Spec, Type};
 
-use crate::claims::param_kinds;
+use crate::cases::param_kinds;
 use crate::{Check, Scalar, Status};
 
 /// Proves, for every generated entry, that its `vs` expansion is its `sv` expansion with inputs

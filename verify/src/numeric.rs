@@ -4,9 +4,9 @@
 
 use quatspec_core::eval::eval;
 use quatspec_core::expand::Expanded;
-use quatspec_core::{Layout, Spec, Type};
+use quatspec_core::{Layout, Spec};
 
-use crate::cases::{store, Cases};
+use crate::cases::{param_kinds, store, Cases};
 use crate::conditions::{self, holds_when, Cutoff};
 use crate::{enough_defined, error, with_defined_note};
 use crate::{Check, Counterexample, Input, Options, Scalar, Status};
@@ -48,136 +48,132 @@ pub(crate) struct Stats {
     pub counterexample: Option<Counterexample>,
 }
 
-/// Compares two expansions of the same parameters on the cases, restricted by `cond` if given
-/// (then with the cut-off sqrt(ε) of [`conditions`]).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn compare(
-    spec: &Spec,
-    idx: usize,
-    layout: Layout,
-    lhs: &Expanded,
-    rhs: &Expanded,
-    mode: Mode,
-    opts: &Options,
-    cond: Option<(&conditions::Condition, Cutoff)>,
-) -> Stats {
-    let e = &spec.entries[idx];
-    let params: Vec<(Type, bool)> = e
-        .params
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (p.ty, e.unit.contains(&i)))
-        .collect();
-    // A forward error bound for a chain of n roundings of unit-scale values is about n·ε; the
-    // two sides are independent chains, so their difference is bounded by (n_lhs + n_rhs)·ε.
-    let tolerance = match cond {
-        None | Some((_, Cutoff::Rounding)) => {
-            (op_nodes(lhs) + op_nodes(rhs)).max(1) as f64 * f64::EPSILON
-        }
-        Some((_, Cutoff::SqrtEps)) => f64::EPSILON.sqrt(),
-    };
-    let mut cases = Cases::new(spec, opts.seed ^ (idx as u64) << 8 ^ layout as u64);
-    let (mut accepted, mut undefined, mut failures, mut max_error) = (0, 0, 0, 0.0f64);
-    let mut cex = None;
-    let total = Cases::SPECIAL + opts.cases;
-    for k in 0..total {
-        let mut args = cases.args(&params, k);
-        if let Some((c, _)) = cond {
-            if !(c.apply)(&mut args) {
-                continue;
-            }
-        }
-        accepted += 1;
-        let stored: Vec<Vec<f64>> = args
-            .iter()
-            .zip(&params)
-            .map(|(a, (ty, _))| store(layout, *ty, a))
-            .collect();
-        let a = eval(&lhs.graph, &lhs.outputs, &stored);
-        let b = eval(&rhs.graph, &rhs.outputs, &stored);
-        let a_undefined = a.iter().any(|x| !x.is_finite());
-        let err = match mode {
-            Mode::Values if a_undefined && b.iter().any(|x| x.is_nan()) => None,
-            Mode::Values => Some(error(&a, &b)),
-            Mode::ValuesWhereLhsFinite if a_undefined => None,
-            Mode::ValuesWhereLhsFinite => Some(error(&a, &b)),
-            Mode::LhsFiniteWhereRhsFinite if b.iter().any(|x| !x.is_finite()) => None,
-            Mode::LhsFiniteWhereRhsFinite => Some(if a_undefined { f64::INFINITY } else { 0.0 }),
-        };
-        let Some(err) = err else {
-            undefined += 1;
-            continue;
-        };
-        max_error = max_error.max(err);
-        if err > tolerance {
-            failures += 1;
-            if cex.is_none() {
-                cex = Some(Counterexample {
-                    inputs: e
-                        .params
-                        .iter()
-                        .zip(&stored)
-                        .map(|(p, v)| Input {
-                            name: p.name.clone(),
-                            ty: p.ty,
-                            values: v.clone(),
-                        })
-                        .collect(),
-                    lhs: a,
-                    rhs: b,
-                });
-            }
-        }
-    }
-    Stats {
-        cases: total,
-        accepted,
-        undefined,
-        failures,
-        max_error,
-        tolerance,
-        counterexample: cex,
-    }
+/// Two expansions of the parameters of entry `idx`, to compare numerically on one layout.
+pub(crate) struct Comparison<'a> {
+    pub spec: &'a Spec,
+    pub idx: usize,
+    pub layout: Layout,
+    pub lhs: &'a Expanded,
+    pub rhs: &'a Expanded,
+    pub mode: Mode,
 }
 
-/// A numeric check of the spec's expansions, `lhs` against `rhs`: a failure is a finding when
-/// `table` (a statement of the table), a failed check of the project's code otherwise; a
-/// finding says where the statement does hold.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn numeric_check(
-    spec: &Spec,
-    idx: usize,
-    layout: Layout,
-    lhs: &Expanded,
-    rhs: &Expanded,
-    mode: Mode,
-    table: bool,
-    claim: String,
-    opts: &Options,
-) -> Check {
-    let e = &spec.entries[idx];
-    let st = compare(spec, idx, layout, lhs, rhs, mode, opts, None);
-    let status = match (st.failures, table) {
-        (0, _) if enough_defined(st.cases, st.undefined) => Status::Passed,
-        (0, _) => Status::Failed,
-        (_, true) => Status::Finding,
-        (_, false) => Status::Failed,
-    };
-    Check {
-        row: e.row.unwrap_or(0),
-        layout,
-        name: e.name.clone(),
-        scalar: Scalar::F64,
-        claim: with_defined_note(claim, st.cases, st.undefined),
-        status,
-        cases: st.cases,
-        undefined: st.undefined,
-        failures: st.failures,
-        max_error: st.max_error,
-        tolerance: st.tolerance,
-        counterexample: st.counterexample,
-        holds_when: (status == Status::Finding)
-            .then(|| holds_when(spec, idx, layout, lhs, rhs, mode, opts))
-            .flatten(),
+impl Comparison<'_> {
+    /// Compares the two sides on the cases, restricted by `cond` if given (then with its
+    /// cut-off, [`Cutoff`]).
+    pub fn run(&self, opts: &Options, cond: Option<(&conditions::Condition, Cutoff)>) -> Stats {
+        let Comparison {
+            spec,
+            idx,
+            layout,
+            lhs,
+            rhs,
+            mode,
+        } = *self;
+        let e = &spec.entries[idx];
+        let params = param_kinds(e);
+        // A forward error bound for a chain of n roundings of unit-scale values is about n·ε; the
+        // two sides are independent chains, so their difference is bounded by (n_lhs + n_rhs)·ε.
+        let tolerance = match cond {
+            None | Some((_, Cutoff::Rounding)) => {
+                (op_nodes(lhs) + op_nodes(rhs)).max(1) as f64 * f64::EPSILON
+            }
+            Some((_, Cutoff::SqrtEps)) => f64::EPSILON.sqrt(),
+        };
+        let mut cases = Cases::new(spec, opts.seed ^ (idx as u64) << 8 ^ layout as u64);
+        let (mut accepted, mut undefined, mut failures, mut max_error) = (0, 0, 0, 0.0f64);
+        let mut cex = None;
+        let total = Cases::SPECIAL + opts.cases;
+        for k in 0..total {
+            let mut args = cases.args(&params, k);
+            if let Some((c, _)) = cond {
+                if !(c.apply)(&mut args) {
+                    continue;
+                }
+            }
+            accepted += 1;
+            let stored: Vec<Vec<f64>> = args
+                .iter()
+                .zip(&params)
+                .map(|(a, (ty, _))| store(layout, *ty, a))
+                .collect();
+            let a = eval(&lhs.graph, &lhs.outputs, &stored);
+            let b = eval(&rhs.graph, &rhs.outputs, &stored);
+            let a_undefined = a.iter().any(|x| !x.is_finite());
+            let err = match mode {
+                Mode::Values if a_undefined && b.iter().any(|x| x.is_nan()) => None,
+                Mode::Values => Some(error(&a, &b)),
+                Mode::ValuesWhereLhsFinite if a_undefined => None,
+                Mode::ValuesWhereLhsFinite => Some(error(&a, &b)),
+                Mode::LhsFiniteWhereRhsFinite if b.iter().any(|x| !x.is_finite()) => None,
+                Mode::LhsFiniteWhereRhsFinite => {
+                    Some(if a_undefined { f64::INFINITY } else { 0.0 })
+                }
+            };
+            let Some(err) = err else {
+                undefined += 1;
+                continue;
+            };
+            max_error = max_error.max(err);
+            if err > tolerance {
+                failures += 1;
+                if cex.is_none() {
+                    cex = Some(Counterexample {
+                        inputs: e
+                            .params
+                            .iter()
+                            .zip(&stored)
+                            .map(|(p, v)| Input {
+                                name: p.name.clone(),
+                                ty: p.ty,
+                                values: v.clone(),
+                            })
+                            .collect(),
+                        lhs: a,
+                        rhs: b,
+                    });
+                }
+            }
+        }
+        Stats {
+            cases: total,
+            accepted,
+            undefined,
+            failures,
+            max_error,
+            tolerance,
+            counterexample: cex,
+        }
+    }
+
+    /// The numeric check of `lhs` against `rhs`: a failure is a finding when `table` (a
+    /// statement of the table), a failed check of the project's code otherwise; a finding says
+    /// where the statement does hold.
+    pub fn check(&self, table: bool, claim: String, opts: &Options) -> Check {
+        let e = &self.spec.entries[self.idx];
+        let st = self.run(opts, None);
+        let status = match (st.failures, table) {
+            (0, _) if enough_defined(st.cases, st.undefined) => Status::Passed,
+            (0, _) => Status::Failed,
+            (_, true) => Status::Finding,
+            (_, false) => Status::Failed,
+        };
+        Check {
+            row: e.row.unwrap_or(0),
+            layout: self.layout,
+            name: e.name.clone(),
+            scalar: Scalar::F64,
+            claim: with_defined_note(claim, st.cases, st.undefined),
+            status,
+            cases: st.cases,
+            undefined: st.undefined,
+            failures: st.failures,
+            max_error: st.max_error,
+            tolerance: st.tolerance,
+            counterexample: st.counterexample,
+            holds_when: (status == Status::Finding)
+                .then(|| holds_when(self, opts))
+                .flatten(),
+        }
     }
 }

@@ -43,48 +43,27 @@ impl Arg for f64 {
 
 /// The arguments of a check.
 pub(super) trait Args: Clone + Debug + 'static {
+    /// The number of arguments.
+    const ARITY: usize;
     fn typed(&self) -> Vec<(Type, Vec<f64>)>;
 }
 
-impl<A: Arg + Clone + Debug + 'static> Args for (A,) {
-    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
-        vec![self.0.typed()]
-    }
+/// [`Args`] for a tuple of [`Arg`]s: its arity, then each element's index.
+macro_rules! args {
+    ($arity:literal: $($t:ident $i:tt),+) => {
+        impl<$($t: Arg + Clone + Debug + 'static),+> Args for ($($t,)+) {
+            const ARITY: usize = $arity;
+            fn typed(&self) -> Vec<(Type, Vec<f64>)> {
+                vec![$(self.$i.typed()),+]
+            }
+        }
+    };
 }
 
-impl<A: Arg + Clone + Debug + 'static, B: Arg + Clone + Debug + 'static> Args for (A, B) {
-    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
-        vec![self.0.typed(), self.1.typed()]
-    }
-}
-
-impl<
-        A: Arg + Clone + Debug + 'static,
-        B: Arg + Clone + Debug + 'static,
-        C: Arg + Clone + Debug + 'static,
-    > Args for (A, B, C)
-{
-    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
-        vec![self.0.typed(), self.1.typed(), self.2.typed()]
-    }
-}
-
-impl<
-        A: Arg + Clone + Debug + 'static,
-        B: Arg + Clone + Debug + 'static,
-        C: Arg + Clone + Debug + 'static,
-        D: Arg + Clone + Debug + 'static,
-    > Args for (A, B, C, D)
-{
-    fn typed(&self) -> Vec<(Type, Vec<f64>)> {
-        vec![
-            self.0.typed(),
-            self.1.typed(),
-            self.2.typed(),
-            self.3.typed(),
-        ]
-    }
-}
+args!(1: A 0);
+args!(2: A 0, B 1);
+args!(3: A 0, B 1, C 2);
+args!(4: A 0, B 1, C 2, D 3);
 
 /// The inputs of a check: hard cases, then a strategy for random ones.
 pub(super) type Inputs<T> = (Vec<T>, BoxedStrategy<T>);
@@ -99,6 +78,7 @@ pub(super) struct Def<T> {
     /// The generated function under test.
     pub name: &'static str,
     pub claim: &'static str,
+    /// The names of the check's parameters, for its counterexample.
     pub params: &'static [&'static str],
     /// The hard cases, tried first in order, and the strategy `Options::cases` draw from.
     pub inputs: fn() -> Inputs<T>,
@@ -127,10 +107,12 @@ impl<A: Api> Suite<A> {
         }
     }
 
-    /// Registers a check; its id must be new, since its random cases derive from it.
+    /// Registers a check; its id must be new, since its random cases derive from it, and it
+    /// must name as many parameters as it has inputs.
     pub fn add<T: Args>(&mut self, def: Def<T>) {
         let taken = self.checks.iter().any(|c| c.id == def.id);
         assert!(!taken, "two checks have the id {}", def.id);
+        assert_eq!(def.params.len(), T::ARITY, "the parameters of {}", def.id);
         self.checks.push(Registered {
             row: def.row,
             id: def.id,
