@@ -71,8 +71,8 @@ pub(super) type Inputs<T> = (Vec<T>, BoxedStrategy<T>);
 /// One check of a generated function: what it claims, its inputs and its comparison. Each is
 /// defined beside the derivation of its tolerance, in the file of its row.
 pub(super) struct Def<T> {
-    /// The check's name among all, the property's: the seed of its random cases derives from
-    /// it (see [`seed_bytes`]).
+    /// Unique among the checks, the property's name: the seed of the check's random cases
+    /// derives from it ([`seed_bytes`]).
     pub id: &'static str,
     pub row: u32,
     /// The generated function under test.
@@ -80,7 +80,8 @@ pub(super) struct Def<T> {
     pub claim: &'static str,
     /// The names of the check's parameters, for its counterexample.
     pub params: &'static [&'static str],
-    /// The hard cases, tried first in order, and the strategy `Options::cases` draw from.
+    /// The hard cases, tried first in order, and the strategy the `Options::cases` random cases
+    /// are drawn from.
     pub inputs: fn() -> Inputs<T>,
     /// `None`: the case is outside the check's domain (counted as undefined).
     pub eval: fn(&T) -> Option<Compared>,
@@ -296,5 +297,36 @@ mod tests {
         assert_ne!(mul, seed(Layout::Sv, Scalar::F32, "mul_norm"));
         assert_ne!(mul, seed(Layout::Sv, Scalar::F64, "mul_norm_"));
         assert_ne!(mul, seed_bytes(0x5EEE, Layout::Sv, Scalar::F64, "mul_norm"));
+    }
+
+    fn def(id: &'static str) -> Def<(f64,)> {
+        Def {
+            id,
+            row: 1,
+            name: "f",
+            claim: "f(t) = 0",
+            params: &["t"],
+            inputs: || (vec![(0.0,)], proptest::strategy::Just((0.0,)).boxed()),
+            eval: |&(t,)| Some(Compared::new(t.abs(), 0.0, &[t], &[0.0])),
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "two checks have the id x")]
+    fn a_repeated_id_is_refused() {
+        let mut suite = Suite::<crate::code::SvF64>::new();
+        suite.add(def("x"));
+        suite.add(def("y"));
+        suite.add(def("x"));
+    }
+
+    #[test]
+    #[should_panic(expected = "the parameters of x")]
+    fn a_check_names_each_of_its_parameters() {
+        let mut suite = Suite::<crate::code::SvF64>::new();
+        suite.add(Def {
+            params: &["t", "u"],
+            ..def("x")
+        });
     }
 }
