@@ -3,7 +3,7 @@
 //! form `name_as_written` against its public function `name`.
 
 use quatspec_core::expand::{expand_entry, expand_many, expand_with};
-use quatspec_core::model::{EntryKind, TExpr, TKind};
+use quatspec_core::model::{Claim, EntryKind, TExpr};
 use quatspec_core::{Layout, Spec};
 
 use crate::cases::param_kinds;
@@ -25,17 +25,16 @@ pub(crate) fn checks(spec: &Spec, opts: &Options) -> Vec<Check> {
 }
 
 /// The entry equals its `#[equals(..)]` expression `claim`: on each layout the exact check,
-/// where it is conclusive, then the numeric one.
-fn claim_checks(spec: &Spec, idx: usize, claim: &TExpr, opts: &Options, out: &mut Vec<Check>) {
+/// where it is conclusive, then the numeric one. A claim of the table that is false is a
+/// finding; a promise of the generated code that is false fails.
+fn claim_checks(spec: &Spec, idx: usize, claim: &Claim, opts: &Options, out: &mut Vec<Check>) {
     let e = &spec.entries[idx];
-    let table = e.kind == EntryKind::Literal
-        || depends_on_literal(spec, &e.body, &mut vec![idx])
-        || depends_on_literal(spec, claim, &mut vec![idx]);
+    let table = claim.of_table;
     for layout in Layout::ALL {
         let lhs = expand_entry(spec, idx, layout);
-        let rhs = expand_with(spec, idx, layout, claim);
-        let text = format!("{} equals {}", e.name, claim_text(spec, claim));
-        let exact = exact_check(spec, idx, layout, claim, table, &text);
+        let rhs = expand_with(spec, idx, layout, &claim.expr);
+        let text = format!("{} equals {}", e.name, claim.text);
+        let exact = exact_check(spec, idx, layout, &claim.expr, table, &text);
         let numeric = Comparison {
             spec,
             idx,
@@ -137,48 +136,4 @@ fn exact_check(
         counterexample: None,
         holds_when: None,
     })
-}
-
-/// The claim as written: the spec source at the claim's position.
-fn claim_text(spec: &Spec, claim: &TExpr) -> String {
-    let line = spec
-        .source
-        .lines()
-        .nth(claim.pos.line.saturating_sub(1))
-        .unwrap_or("");
-    let text: String = line.chars().skip(claim.pos.col.saturating_sub(1)).collect();
-    let text = text.trim_end();
-    let text = text.strip_suffix(")]").unwrap_or(text);
-    if text.is_empty() {
-        format!("its claim at line {}", claim.pos.line)
-    } else {
-        text.to_string()
-    }
-}
-
-/// Whether `expr` calls a literal entry, directly or through the entries it calls (`seen`: the
-/// entries already visited).
-fn depends_on_literal(spec: &Spec, expr: &TExpr, seen: &mut Vec<usize>) -> bool {
-    let mut found = false;
-    visit(expr, &mut |e| {
-        if let TKind::Call(i, _) = &e.kind {
-            if !seen.contains(i) {
-                seen.push(*i);
-                let callee = &spec.entries[*i];
-                if callee.kind == EntryKind::Literal || depends_on_literal(spec, &callee.body, seen)
-                {
-                    found = true;
-                }
-            }
-        }
-    });
-    found
-}
-
-/// Calls `f` on `e` and on every expression below it.
-fn visit(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
-    f(e);
-    for c in e.children() {
-        visit(c, f);
-    }
 }
