@@ -149,25 +149,28 @@ pub fn expand_with(spec: &Spec, idx: usize, layout: Layout, expr: &TExpr) -> Exp
     }
 }
 
-/// Expands several expressions in the parameter scope of entry `idx` into one graph, so that
-/// equal subexpressions of different expressions are one node. Returns the graph and each
-/// expression's outputs in storage order.
+/// Expands several expressions into one graph over the same inputs, so that equal
+/// subexpressions of different expressions are one node: each `(idx, expr)` is evaluated in the
+/// scope of entry `idx`, and the entries take parameters of the same types (an entry and its
+/// claims, or a definition and its implementation). Returns the graph and each expression's
+/// outputs in storage order.
 pub fn expand_many(
     spec: &Spec,
-    idx: usize,
     layout: Layout,
-    exprs: &[&TExpr],
+    exprs: &[(usize, &TExpr)],
 ) -> (Graph, Vec<Vec<Id>>) {
-    let e = &spec.entries[idx];
     let mut g = Graph::new();
-    let args: Vec<Value> = e
+    let Some(&(first, _)) = exprs.first() else {
+        return (g, Vec::new());
+    };
+    let args: Vec<Value> = spec.entries[first]
         .params
         .iter()
         .enumerate()
         .map(|(i, p)| param_value(&mut g, layout, i, p.ty))
         .collect();
     let mut outs = Vec::new();
-    for expr in exprs {
+    for &(idx, expr) in exprs {
         let mut x = Expander { spec, g: &mut g };
         let v = x.eval_in(idx, args.clone(), expr);
         outs.push(store(layout, &v));

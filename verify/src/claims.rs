@@ -1,8 +1,9 @@
 //! The spec's own statements, checked on its expansions: each `#[equals(..)]` claim (proved
-//! exactly where a proof is conclusive, and numerically on both layouts), and each literal
-//! form `name_as_written` against its public function `name`.
+//! exactly where a proof is conclusive, and numerically on both layouts), each implementation
+//! against the definition it implements, and each literal form `name_as_written` against its
+//! public function `name`.
 
-use quatspec_core::expand::{expand_entry, expand_many, expand_with};
+use quatspec_core::expand::{expand_body, expand_entry, expand_many, expand_with};
 use quatspec_core::model::{Claim, EntryKind, TExpr};
 use quatspec_core::{Layout, Spec};
 
@@ -20,6 +21,9 @@ pub(crate) fn checks(spec: &Spec, opts: &Options) -> Vec<Check> {
         if e.kind == EntryKind::Literal {
             literal_form_checks(spec, idx, opts, &mut out);
         }
+        if let Some(imp) = e.implementation {
+            implementation_checks(spec, idx, imp, opts, &mut out);
+        }
     }
     out
 }
@@ -34,7 +38,12 @@ fn claim_checks(spec: &Spec, idx: usize, claim: &Claim, opts: &Options, out: &mu
         let lhs = expand_entry(spec, idx, layout);
         let rhs = expand_with(spec, idx, layout, &claim.expr);
         let text = format!("{} equals {}", e.name, claim.text);
-        let exact = exact_check(spec, idx, layout, &claim.expr, table, &text);
+        let generated = spec.effective(idx);
+        let sides = [
+            (generated, &spec.entries[generated].body),
+            (idx, &claim.expr),
+        ];
+        let exact = exact_check(spec, idx, layout, sides, table, &text);
         let numeric = Comparison {
             spec,
             idx,
@@ -52,6 +61,58 @@ fn claim_checks(spec: &Spec, idx: usize, claim: &Claim, opts: &Options, out: &mu
             out.push(c);
         }
         out.push(numeric);
+    }
+}
+
+/// The generated function of public entry `def`, which computes its implementation `imp`,
+/// equals its definition wherever the definition is finite, and is finite wherever the
+/// definition is: promises of the generated code (of the table, should the definition reach a
+/// literal form). Exact where the proof is conclusive (the polynomial forms), numeric on both
+/// layouts everywhere.
+fn implementation_checks(
+    spec: &Spec,
+    def: usize,
+    imp: usize,
+    opts: &Options,
+    out: &mut Vec<Check>,
+) {
+    let (d, i) = (&spec.entries[def], &spec.entries[imp]);
+    let table = d.of_table || i.of_table;
+    for layout in Layout::ALL {
+        let definition = expand_body(spec, def, layout);
+        let generated = expand_body(spec, imp, layout);
+        let text = format!("{} as generated ({}) equals its definition", d.name, i.name);
+        let sides = [(imp, &i.body), (def, &d.body)];
+        if let Some(c) = exact_check(spec, def, layout, sides, table, &text) {
+            out.push(c);
+        }
+        for (lhs, rhs, mode, claim) in [
+            (
+                &definition,
+                &generated,
+                Mode::ValuesWhereLhsFinite,
+                format!("{text} where the definition is finite"),
+            ),
+            (
+                &generated,
+                &definition,
+                Mode::LhsFiniteWhereRhsFinite,
+                format!(
+                    "{} as generated is finite wherever its definition is",
+                    d.name
+                ),
+            ),
+        ] {
+            let comparison = Comparison {
+                spec,
+                idx: def,
+                layout,
+                lhs,
+                rhs,
+                mode,
+            };
+            out.push(comparison.check(table, claim, opts));
+        }
     }
 }
 
@@ -104,17 +165,18 @@ fn literal_form_checks(spec: &Spec, idx: usize, opts: &Options, out: &mut Vec<Ch
     }
 }
 
-/// The exact comparison of an entry with one of its claims, where it is conclusive.
+/// The exact comparison of two expressions over the parameters of entry `idx`, each in the
+/// scope of its entry (`sides`), where it is conclusive.
 fn exact_check(
     spec: &Spec,
     idx: usize,
     layout: Layout,
-    claim: &TExpr,
+    sides: [(usize, &TExpr); 2],
     table: bool,
     text: &str,
 ) -> Option<Check> {
     let e = &spec.entries[idx];
-    let (g, outs) = expand_many(spec, idx, layout, &[&e.body, claim]);
+    let (g, outs) = expand_many(spec, layout, &sides);
     let status = match exact::compare(&g, &outs[0], &outs[1], &param_kinds(e), layout) {
         exact::Exact::Proved => Status::Proved,
         exact::Exact::Differs { atoms: false } if table => Status::Finding,

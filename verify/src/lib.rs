@@ -3,7 +3,8 @@
 //! What runs:
 //! - the layout proofs ([`layout_proofs`]): every `vs` expansion is the `sv` one permuted;
 //! - every `#[equals(..)]` claim of the spec, proved exactly where a proof is conclusive and
-//!   checked numerically in f64 on both layouts, on hard and random inputs, and every literal
+//!   checked numerically in f64 on both layouts, on hard and random inputs; every
+//!   implementation against the definition it implements, the same way; and every literal
 //!   form `name_as_written` against the public `name` where the literal form is defined
 //!   (`claims.rs`, `numeric.rs`);
 //! - the generated functions themselves, in both layouts and both scalar types ([`code`]).
@@ -43,12 +44,19 @@ impl Default for Options {
     }
 }
 
-/// Runs every check: the layout proofs, the spec's claims and literal forms, and the generated
-/// functions.
+/// Runs every check: the layout proofs, the spec's claims, implementations and literal forms,
+/// and the generated functions.
 pub fn audit(spec: &Spec, opts: &Options) -> Vec<Check> {
+    let mut out = spec_checks(spec, opts);
+    out.extend(code::checks(opts));
+    out
+}
+
+/// The checks of a spec on its own expansions: the layout proofs, then each entry's claims,
+/// implementation and literal form. They need no generated code, so they run on any spec.
+pub fn spec_checks(spec: &Spec, opts: &Options) -> Vec<Check> {
     let mut out = layout_proofs(spec);
     out.extend(claims::checks(spec, opts));
-    out.extend(code::checks(opts));
     out
 }
 

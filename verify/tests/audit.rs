@@ -157,3 +157,66 @@ fn the_json_report_reads_back_and_tells_findings_from_failures() {
     assert!(with("finding") > 0);
     assert_eq!(with("failed"), 0);
 }
+
+/// The checks of an implementation against its definition: one that computes the definition's
+/// value is proved (polynomial) or passes (elsewhere); one that does not (a mutant) fails, both
+/// exactly and numerically, and one that loses the definition's value somewhere fails the
+/// check of where it is finite.
+#[test]
+fn an_implementation_is_held_to_its_definition() {
+    let checks_of = |source: &str| {
+        let spec =
+            quatspec_core::parse_spec("mutant.qspec", source).unwrap_or_else(|e| panic!("{e}"));
+        let opts = Options {
+            cases: 200,
+            ..Options::default()
+        };
+        quatspec_verify::spec_checks(&spec, &opts)
+            .into_iter()
+            .filter(|c| c.claim.contains("as generated"))
+            .map(|c| (c.scalar.name().to_string(), c.claim, c.status))
+            .collect::<Vec<_>>()
+    };
+    let statuses = |checks: &[(String, String, Status)], scalar: &str, part: &str| -> Vec<Status> {
+        checks
+            .iter()
+            .filter(|(s, claim, _)| s == scalar && claim.contains(part))
+            .map(|(_, _, st)| *st)
+            .collect()
+    };
+    let definition = "pub fn f(q: Quat) -> Scalar { q.s * q.s + dot(q.v, q.v) }";
+    let right = format!("{definition}\n#[implements(f)] fn g(q: Quat) -> Scalar {{ (q.s * q.s + q.v.y * q.v.y) + (q.v.x * q.v.x + q.v.z * q.v.z) }}");
+    let c = checks_of(&right);
+    assert_eq!(
+        statuses(&c, "exact", "equals"),
+        vec![Status::Proved; 2],
+        "{c:?}"
+    );
+    assert_eq!(
+        statuses(&c, "f64", "equals"),
+        vec![Status::Passed; 2],
+        "{c:?}"
+    );
+    // The mutant drops a term.
+    let wrong = format!("{definition}\n#[implements(f)] fn g(q: Quat) -> Scalar {{ q.s * q.s + q.v.x * q.v.x + q.v.y * q.v.y }}");
+    let c = checks_of(&wrong);
+    assert_eq!(
+        statuses(&c, "exact", "equals"),
+        vec![Status::Failed; 2],
+        "{c:?}"
+    );
+    assert_eq!(
+        statuses(&c, "f64", "equals"),
+        vec![Status::Failed; 2],
+        "{c:?}"
+    );
+    // This one is 0/0 at v = 0, where the definition is 0.
+    let partial = "pub fn f(v: Vec3) -> Scalar { norm(v) }
+        #[implements(f)] fn g(v: Vec3) -> Scalar { dot(v, v) / norm(v) }";
+    let c = checks_of(partial);
+    assert_eq!(
+        statuses(&c, "f64", "finite wherever"),
+        vec![Status::Failed; 2],
+        "{c:?}"
+    );
+}
