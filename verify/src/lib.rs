@@ -21,6 +21,7 @@ pub mod exact;
 mod layout_proofs;
 mod numeric;
 pub mod report;
+mod seed;
 
 use quatspec_core::Spec;
 

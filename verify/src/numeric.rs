@@ -80,7 +80,13 @@ impl Comparison<'_> {
             }
             Some((_, Cutoff::SqrtEps)) => f64::EPSILON.sqrt(),
         };
-        let mut cases = Cases::new(spec, opts.seed ^ (idx as u64) << 8 ^ layout as u64);
+        // Seeded by the entry's name, not its place in the spec.
+        let seed = crate::seed::hash(&[
+            e.name.as_bytes(),
+            layout.name().as_bytes(),
+            &opts.seed.to_le_bytes(),
+        ]);
+        let mut cases = Cases::new(spec, seed);
         let (mut accepted, mut undefined, mut failures, mut max_error) = (0, 0, 0, 0.0f64);
         let mut cex = None;
         let total = Cases::SPECIAL + opts.cases;

@@ -139,32 +139,13 @@ impl<A: Api> Suite<A> {
 /// else, so a check draws the same cases wherever it is registered, and adding or moving a
 /// check changes no other check's cases.
 fn seed_bytes(seed: u64, layout: Layout, scalar: Scalar, id: &str) -> [u8; 32] {
-    const FNV_OFFSET: u64 = 0xCBF2_9CE4_8422_2325;
-    const FNV_PRIME: u64 = 0x0100_0000_01B3;
-    let parts = [
+    let parts: [&[u8]; 4] = [
         id.as_bytes(),
         layout.name().as_bytes(),
         scalar.name().as_bytes(),
         &seed.to_le_bytes(),
     ];
-    let mut x = FNV_OFFSET;
-    for part in parts {
-        // 0xFF ends each part: no UTF-8 text holds it, so no two lists of parts hash alike.
-        for &b in part.iter().chain(&[0xFF]) {
-            x = (x ^ u64::from(b)).wrapping_mul(FNV_PRIME);
-        }
-    }
-    let mut out = [0u8; 32];
-    for chunk in out.chunks_mut(8) {
-        // splitmix64
-        x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = x;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        chunk.copy_from_slice(&z.to_le_bytes());
-    }
-    out
+    crate::seed::stretch(crate::seed::hash(&parts))
 }
 
 fn fails(c: &Option<Compared>) -> bool {
