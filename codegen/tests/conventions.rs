@@ -119,8 +119,8 @@ fn doc_with_an_audit_report_adds_statuses() {
     let report = format!(
         r#"{{ "spec_sha256": "{hash}",
   "checks": [
-    {{"row": 6, "layout": "sv", "scalar": "exact", "name": "mul_associative", "claim": "mul_associative equals mul(mul(a, b), c)", "status": "proved", "cases": 1, "undefined": 0, "failures": 0, "max_error": 0.0, "tolerance": 0.0}},
-    {{"row": 8, "layout": "vs", "scalar": "f64", "name": "scalar_from_rotation_matrix_recovers", "claim": "scalar_from_rotation_matrix_recovers equals q.s", "status": "finding", "cases": 10009, "undefined": 0, "failures": 4961, "max_error": "NaN", "tolerance": 1e-14, "counterexample": {{"inputs": [{{"name": "q", "type": "Quat", "values": [0.0, 0.0, 0.0, 1.0]}}], "left": ["NaN"], "right": [1.0]}}, "holds_when": "q.s ≥ 0.01 and ‖q.v‖ ≥ 0.01"}}
+    {{"row": 6, "layout": "sv", "scalar": "exact", "subject": "spec", "name": "mul_associative", "claim": "mul_associative equals mul(mul(a, b), c)", "status": "proved", "cases": 1, "undefined": 0, "failures": 0, "max_error": 0.0, "tolerance": 0.0}},
+    {{"row": 8, "layout": "vs", "scalar": "f64", "subject": "spec", "name": "scalar_from_rotation_matrix_recovers", "claim": "scalar_from_rotation_matrix_recovers equals q.s", "status": "finding", "cases": 10009, "undefined": 0, "failures": 4961, "max_error": "NaN", "tolerance": 1e-14, "counterexample": {{"inputs": [{{"name": "q", "type": "Quat", "values": [0.0, 0.0, 0.0, 1.0]}}], "left": ["NaN"], "right": [1.0]}}, "holds_when": "q.s ≥ 0.01 and ‖q.v‖ ≥ 0.01"}}
   ] }}
 "#
     );

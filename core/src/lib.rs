@@ -4,6 +4,7 @@
 //! [`model::Spec`] -> [`expand::expand_entry`] for a [`layout::Layout`] -> a hash-consed
 //! [`graph::Graph`] of scalar expressions, one output per stored component.
 
+pub mod accuracy;
 pub mod check;
 pub mod error;
 pub mod eval;
@@ -31,6 +32,13 @@ pub const SPEC_SOURCE: &str = include_str!("../spec/quaternions.qspec");
 
 /// Where the project's spec lies on this machine (for `rerun-if-changed`).
 pub const SPEC_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/spec/quaternions.qspec");
+
+/// The project's accuracy file, as named in documents: what the audit measured of each generated
+/// function ([`accuracy`]).
+pub const ACCURACY_FILE: &str = "core/spec/accuracy.json";
+
+/// The project's accuracy file's text.
+pub const ACCURACY_SOURCE: &str = include_str!("../spec/accuracy.json");
 
 /// Parses and checks a spec, on a thread with room for its recursion ([`stack`]).
 pub fn parse_spec(file: &str, source: &str) -> Result<Spec, SpecError> {

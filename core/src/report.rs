@@ -60,6 +60,15 @@ impl Scalar {
     }
 }
 
+/// What a check runs on: the spec's own expansions (its proofs, and its interpreter in f64), or
+/// the generated code as compiled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Subject {
+    Spec,
+    Code,
+}
+
 /// One input of a counterexample.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Input {
@@ -89,6 +98,7 @@ pub struct Check {
     #[serde(with = "layout_name")]
     pub layout: Layout,
     pub scalar: Scalar,
+    pub subject: Subject,
     /// The entry or the generated function the check is about.
     pub name: String,
     /// What is checked, in words.
@@ -124,21 +134,26 @@ pub struct Report {
 impl Report {
     /// The JSON text: the top object's fields and the checks one a line.
     pub fn to_json(&self) -> String {
-        let mut out = Vec::new();
-        let mut ser = serde_json::Serializer::with_formatter(&mut out, Lines::default());
-        // Writing to memory fails only for a value serde cannot represent, and every field
-        // here is a number, a string or a list of them.
-        if let Err(e) = self.serialize(&mut ser) {
-            unreachable!("the report serializes: {e}");
-        }
-        out.push(b'\n');
-        String::from_utf8(out).unwrap_or_else(|e| unreachable!("serde_json writes UTF-8: {e}"))
+        json_lines(self)
     }
 
     /// Reads a report; the error says what is wrong and at which line and column.
     pub fn from_json(text: &str) -> Result<Report, serde_json::Error> {
         serde_json::from_str(text)
     }
+}
+
+/// `value` as JSON text, the top object's fields and the elements of its lists one a line.
+pub(crate) fn json_lines<T: Serialize>(value: &T) -> String {
+    let mut out = Vec::new();
+    let mut ser = serde_json::Serializer::with_formatter(&mut out, Lines::default());
+    // Writing to memory fails only for a value serde cannot represent, and every field of the
+    // report's types is a number, a string or a list of them.
+    if let Err(e) = value.serialize(&mut ser) {
+        unreachable!("the report serializes: {e}");
+    }
+    out.push(b'\n');
+    String::from_utf8(out).unwrap_or_else(|e| unreachable!("serde_json writes UTF-8: {e}"))
 }
 
 /// serde_json's compact output with a line break before each field of the top object and
@@ -317,7 +332,7 @@ mod floats {
 }
 
 /// `#[serde(with)]` for a [`Layout`], by its module name (`sv`, `vs`).
-mod layout_name {
+pub(crate) mod layout_name {
     use super::*;
 
     pub fn serialize<S: Serializer>(l: &Layout, s: S) -> Result<S::Ok, S::Error> {
@@ -358,6 +373,7 @@ mod tests {
             row: 9,
             layout: Layout::Vs,
             scalar: Scalar::F32,
+            subject: Subject::Code,
             name: "from_rotation_matrix".into(),
             claim: "from_rotation_matrix(to_rotation_matrix(q)) = ±q \"quoted\"".into(),
             status,

@@ -9,7 +9,7 @@ use quatspec_core::{Layout, Spec};
 
 use crate::cases::param_kinds;
 use crate::numeric::{Comparison, Mode};
-use crate::{exact, Check, Options, Scalar, Status};
+use crate::{exact, Check, Options, Scalar, Status, Subject};
 
 /// The checks of every claim and literal form of the spec, entry by entry.
 pub(crate) fn checks(spec: &Spec, opts: &Options) -> Vec<Check> {
@@ -188,6 +188,7 @@ fn exact_check(
         layout,
         name: e.name.clone(),
         scalar: Scalar::Exact,
+        subject: Subject::Spec,
         claim: text.to_string(),
         status,
         cases: 1,

@@ -9,7 +9,7 @@ use quatspec_core::model::EntryKind;
 use quatspec_core::{Layout, Spec, Type};
 
 use crate::cases::param_kinds;
-use crate::{Check, Scalar, Status};
+use crate::{Check, Scalar, Status, Subject};
 
 /// Proves, for every generated entry, that its `vs` expansion is its `sv` expansion with inputs
 /// and outputs permuted: the same expression tree, so the same function bit for bit.
@@ -48,6 +48,7 @@ pub fn layout_proofs(spec: &Spec) -> Vec<Check> {
             layout: Layout::Vs,
             name: e.name.clone(),
             scalar: Scalar::Exact,
+            subject: Subject::Spec,
             claim: format!(
                 "the vs expansion of {} is the sv expansion with indices permuted",
                 e.name

@@ -26,7 +26,7 @@ mod seed;
 use quatspec_core::Spec;
 
 pub use layout_proofs::layout_proofs;
-pub use quatspec_core::report::{Check, Counterexample, Input, Report, Scalar, Status};
+pub use quatspec_core::report::{Check, Counterexample, Input, Report, Scalar, Status, Subject};
 
 /// Options of an audit run.
 #[derive(Clone, Debug)]

@@ -1,37 +1,65 @@
-//! `cargo run --release -p quatspec-verify [-- --cases N] [--json FILE]`: the audit.
+//! `cargo run --release -p quatspec-verify [-- --cases N] [--json FILE] [--accuracy FILE]`: the
+//! audit.
 
 use std::process::ExitCode;
 
-fn main() -> ExitCode {
-    let mut opts = quatspec_verify::Options::default();
-    let mut json_out: Option<String> = None;
+use quatspec_core::accuracy::Accuracy;
+use quatspec_verify::{Options, Report, Status};
+
+const USAGE: &str = "\
+usage: quatspec-verify [--cases N] [--json FILE] [--accuracy FILE]
+
+  --cases N        random cases per numeric check, after the hard ones (default 10000)
+  --json FILE      the report: every check with its status, cases, worst error and tolerance
+  --accuracy FILE  each generated function's worst error in ulp (the project keeps the run
+                   with the default options in core/spec/accuracy.json)
+
+Exits with 1 when a check of the project's code fails; a finding of the table alone does not.";
+
+/// What the command line asks for.
+struct Args {
+    opts: Options,
+    json: Option<String>,
+    accuracy: Option<String>,
+}
+
+fn args() -> Result<Option<Args>, String> {
+    let mut out = Args {
+        opts: Options::default(),
+        json: None,
+        accuracy: None,
+    };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
+        let mut value = |what: &str| args.next().ok_or(format!("{a} takes {what}"));
         match a.as_str() {
-            "--cases" => match args.next().and_then(|n| n.parse().ok()) {
-                Some(n) => opts.cases = n,
-                None => {
-                    eprintln!("error: --cases takes a number");
-                    return ExitCode::from(2);
-                }
-            },
-            "--json" => match args.next() {
-                Some(f) => json_out = Some(f),
-                None => {
-                    eprintln!("error: --json takes a file name");
-                    return ExitCode::from(2);
-                }
-            },
-            "-h" | "--help" => {
-                println!("usage: quatspec-verify [--cases N] [--json FILE]");
-                return ExitCode::SUCCESS;
+            "--cases" => {
+                let n = value("a number")?;
+                out.opts.cases = n
+                    .parse()
+                    .map_err(|_| format!("--cases takes a number, not `{n}`"))?;
             }
-            other => {
-                eprintln!("error: unknown argument `{other}` (try --help)");
-                return ExitCode::from(2);
-            }
+            "--json" => out.json = Some(value("a file name")?),
+            "--accuracy" => out.accuracy = Some(value("a file name")?),
+            "-h" | "--help" => return Ok(None),
+            other => return Err(format!("unknown argument `{other}` (try --help)")),
         }
     }
+    Ok(Some(out))
+}
+
+fn main() -> ExitCode {
+    let args = match args() {
+        Ok(Some(a)) => a,
+        Ok(None) => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let spec = match quatspec_core::project_spec() {
         Ok(s) => s,
         Err(e) => {
@@ -40,49 +68,51 @@ fn main() -> ExitCode {
         }
     };
     let start = std::time::Instant::now();
-    let report = quatspec_verify::Report {
+    let report = Report {
         spec_sha256: quatspec_core::sha256::sha256_hex(spec.source.as_bytes()),
-        checks: quatspec_verify::audit(&spec, &opts),
+        checks: quatspec_verify::audit(&spec, &args.opts),
     };
-    let (hash, checks) = (&report.spec_sha256, &report.checks);
-    println!("quatspec audit of {} (sha256 {hash})", spec.file);
+    let checks = &report.checks;
+    println!(
+        "quatspec audit of {} (sha256 {})",
+        spec.file, report.spec_sha256
+    );
     // The generated code's float functions (its `math` module takes std where both are on).
     let math = if cfg!(feature = "std") {
         "the standard library"
     } else {
         "libm, as in the no_std build"
     };
-    println!("Float functions of the generated code: {math}.");
     println!(
-        "Checks so far: every #[equals] claim of the spec and every literal form against its \
-         generated function, numerically in f64 on both layouts ({} hard + {} random cases each).",
+        "Float functions of the generated code: {math}. Numeric checks: {} hard and {} random \
+         cases each.",
         quatspec_verify::cases::Cases::SPECIAL,
-        opts.cases
+        args.opts.cases
     );
     println!();
     print!("{}", quatspec_verify::report::table(checks));
     println!();
     print!("{}", quatspec_verify::report::findings(checks));
-    let failed = checks
-        .iter()
-        .filter(|c| c.status == quatspec_verify::Status::Failed)
-        .count();
-    let finding = checks
-        .iter()
-        .filter(|c| c.status == quatspec_verify::Status::Finding)
-        .count();
+    let count = |s: Status| checks.iter().filter(|c| c.status == s).count();
     println!(
-        "\n{} checks: {} passed, {} failed, {} findings of the table ({:.2} s)",
+        "\n{} checks: {} proved, {} passed, {} failed, {} findings of the table ({:.2} s)",
         checks.len(),
-        checks.len() - failed - finding,
-        failed,
-        finding,
+        count(Status::Proved),
+        count(Status::Passed),
+        count(Status::Failed),
+        count(Status::Finding),
         start.elapsed().as_secs_f64()
     );
-    if let Some(f) = json_out {
-        if let Err(e) = std::fs::write(&f, report.to_json()) {
-            eprintln!("error: cannot write {f}: {e}");
-            return ExitCode::from(2);
+    let files = [
+        (args.json, report.to_json()),
+        (args.accuracy, Accuracy::of(checks).to_json()),
+    ];
+    for (file, text) in files {
+        if let Some(f) = file {
+            if let Err(e) = std::fs::write(&f, text) {
+                eprintln!("error: cannot write {f}: {e}");
+                return ExitCode::from(2);
+            }
         }
     }
     if quatspec_verify::any_failed(checks) {

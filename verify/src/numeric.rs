@@ -9,7 +9,7 @@ use quatspec_core::{Layout, Spec};
 use crate::cases::{param_kinds, store, Cases};
 use crate::conditions::{self, holds_when, Cutoff};
 use crate::{enough_defined, error, with_defined_note};
-use crate::{Check, Counterexample, Input, Options, Scalar, Status};
+use crate::{Check, Counterexample, Input, Options, Scalar, Status, Subject};
 
 /// The number of arithmetic nodes an output needs: the length of the longest chain of
 /// roundings is at most this.
@@ -169,6 +169,7 @@ impl Comparison<'_> {
             layout: self.layout,
             name: e.name.clone(),
             scalar: Scalar::F64,
+            subject: Subject::Spec,
             claim: with_defined_note(claim, st.cases, st.undefined),
             status,
             cases: st.cases,

@@ -10,7 +10,7 @@ use quatspec_core::{Layout, Type};
 
 use super::api::Api;
 use super::error_model::Compared;
-use crate::{Check, Counterexample, Input, Options, Scalar, Status};
+use crate::{Check, Counterexample, Input, Options, Scalar, Status, Subject};
 
 /// An argument of a check, for the counterexample.
 pub(super) trait Arg {
@@ -220,6 +220,7 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
         layout: A::LAYOUT,
         name: def.name.to_string(),
         scalar: A::SCALAR,
+        subject: Subject::Code,
         claim: crate::with_defined_note(def.claim.to_string(), cases, undefined),
         status: if failures == 0 && crate::enough_defined(cases, undefined) {
             Status::Passed
