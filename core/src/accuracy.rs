@@ -22,7 +22,7 @@ pub struct Measured {
     #[serde(with = "crate::report::layout_name")]
     pub layout: Layout,
     pub scalar: Scalar,
-    /// The largest `max_error` of its checks in units of the scalar type's machine epsilon: the
+    /// The largest `max_error` of its accuracy checks in units of the scalar type's machine epsilon: the
     /// checks measure errors relative to the size of the values compared, so this is the error
     /// in ulp of a value of that size. Rounded to two decimals.
     pub worst_ulp: f64,
@@ -35,12 +35,13 @@ pub const COMMAND: &str =
     "cargo run --release -p quatspec-verify -- --accuracy core/spec/accuracy.json";
 
 impl Accuracy {
-    /// The accuracy the checks of the generated code among `checks` measured: only checks that
-    /// passed count (a failed check's error is not an accuracy).
+    /// The accuracy the checks of the generated code among `checks` measured: only the checks
+    /// that measure an accuracy ([`Check::accuracy`]) and passed count (a failed check's error
+    /// is not an accuracy, and a property's error is not the function's).
     pub fn of(checks: &[Check]) -> Accuracy {
         let mut functions: Vec<Measured> = Vec::new();
         for c in checks {
-            if c.subject != Subject::Code || c.status != Status::Passed {
+            if c.subject != Subject::Code || !c.accuracy || c.status != Status::Passed {
                 continue;
             }
             let eps = match c.scalar {

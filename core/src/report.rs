@@ -101,6 +101,10 @@ pub struct Check {
     pub subject: Subject,
     /// The entry or the generated function the check is about.
     pub name: String,
+    /// A check of the code that compares the function's result with the value it must have,
+    /// known apart from it: its error is the function's accuracy ([`crate::accuracy`]).
+    #[serde(default)]
+    pub accuracy: bool,
     /// What is checked, in words.
     pub claim: String,
     pub status: Status,
@@ -375,6 +379,7 @@ mod tests {
             scalar: Scalar::F32,
             subject: Subject::Code,
             name: "from_rotation_matrix".into(),
+            accuracy: true,
             claim: "from_rotation_matrix(to_rotation_matrix(q)) = ±q \"quoted\"".into(),
             status,
             cases: 10_017,

@@ -189,6 +189,7 @@ fn exact_check(
         name: e.name.clone(),
         scalar: Scalar::Exact,
         subject: Subject::Spec,
+        accuracy: false,
         claim: text.to_string(),
         status,
         cases: 1,

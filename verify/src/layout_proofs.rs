@@ -49,6 +49,7 @@ pub fn layout_proofs(spec: &Spec) -> Vec<Check> {
             name: e.name.clone(),
             scalar: Scalar::Exact,
             subject: Subject::Spec,
+            accuracy: false,
             claim: format!(
                 "the vs expansion of {} is the sv expansion with indices permuted",
                 e.name

@@ -170,6 +170,7 @@ impl Comparison<'_> {
             name: e.name.clone(),
             scalar: Scalar::F64,
             subject: Subject::Spec,
+            accuracy: false,
             claim: with_defined_note(claim, st.cases, st.undefined),
             status,
             cases: st.cases,

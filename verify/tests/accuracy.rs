@@ -41,18 +41,20 @@ fn the_accuracy_file_is_what_the_audit_measures() {
     }
 }
 
-/// The file's figures come from the checks of the generated code that passed, per function
-/// and module: a failed check, a check of the spec and a proof do not count.
+/// The file's figures come from the accuracy checks of the generated code that passed, per
+/// function and module: a failed check, a check of a property, a check of the spec and a proof
+/// do not count.
 #[test]
 fn only_passed_checks_of_the_code_count() {
     use quatspec_core::report::{Check, Scalar, Status, Subject};
     use quatspec_core::Layout;
-    let check = |name: &str, subject, status, max_error: f64| Check {
+    let check = |name: &str, subject, accuracy, status, max_error: f64| Check {
         row: 6,
         layout: Layout::Sv,
         scalar: Scalar::F32,
         subject,
         name: name.into(),
+        accuracy,
         claim: String::new(),
         status,
         cases: 10,
@@ -65,10 +67,11 @@ fn only_passed_checks_of_the_code_count() {
     };
     let eps = f64::from(f32::EPSILON);
     let a = Accuracy::of(&[
-        check("mul", Subject::Code, Status::Passed, 0.5 * eps),
-        check("mul", Subject::Code, Status::Passed, 1.25 * eps),
-        check("mul", Subject::Code, Status::Failed, 99.0 * eps),
-        check("mul", Subject::Spec, Status::Passed, 50.0 * eps),
+        check("mul", Subject::Code, true, Status::Passed, 0.5 * eps),
+        check("mul", Subject::Code, true, Status::Passed, 1.25 * eps),
+        check("mul", Subject::Code, true, Status::Failed, 99.0 * eps),
+        check("mul", Subject::Code, false, Status::Passed, 20.0 * eps),
+        check("mul", Subject::Spec, false, Status::Passed, 50.0 * eps),
     ]);
     let m = a
         .of_function("mul", Layout::Sv, Scalar::F32)

@@ -86,10 +86,13 @@ fn the_checks_are_deterministic() {
 }
 
 /// `sv::f64` with some functions replaced by the table's literal formulas, which divide by zero
-/// at the identity, at half turns or at ω = 0: the checks must catch each.
-struct Literal;
+/// at the identity, at half turns or at ω = 0, and others by plausible bugs (another layout's
+/// identity, the JPL order of the derivative's product, a sign), and with `JPL` the product
+/// itself in JPL's order (a ⊗ b with the cross product's sign flipped): the checks must catch
+/// each.
+struct Mutant<const JPL: bool>;
 
-impl Api for Literal {
+impl<const JPL: bool> Api for Mutant<JPL> {
     const SCALAR: Scalar = Scalar::F64;
     const LAYOUT: Layout = Layout::Sv;
     const EPS: f64 = f64::EPSILON;
@@ -97,16 +100,22 @@ impl Api for Literal {
         x
     }
     fn identity() -> Q {
-        SvF64::identity()
+        // The vs layout's identity, stored in an sv module.
+        [0.0, 0.0, 0.0, 1.0]
     }
     fn dot(a: Q, b: Q) -> f64 {
-        SvF64::dot(a, b)
+        // The scalar term with the wrong sign (a Minkowski product).
+        SvF64::dot(a, b) - 2.0 * a[0] * b[0]
     }
     fn inverse(q: Q) -> Q {
         SvF64::inverse(q)
     }
     fn mul(a: Q, b: Q) -> Q {
-        SvF64::mul(a, b)
+        if JPL {
+            SvF64::mul(b, a)
+        } else {
+            SvF64::mul(a, b)
+        }
     }
     fn left_matrix(a: Q) -> [[f64; 4]; 4] {
         SvF64::left_matrix(a)
@@ -145,7 +154,9 @@ impl Api for Literal {
         SvF64::conjugate(q)
     }
     fn unit_inverse(q: Q) -> Q {
-        SvF64::unit_inverse(q)
+        // -q*: the same rotation, but not the conjugate the function promises.
+        let c = SvF64::unit_inverse(q);
+        [-c[0], -c[1], -c[2], -c[3]]
     }
     fn cross(a: Q, b: Q) -> Q {
         SvF64::cross(a, b)
@@ -163,7 +174,8 @@ impl Api for Literal {
         quatspec::sv::f64::table::from_rotation_matrix_as_written(m)
     }
     fn derivative(q: Q, omega: V) -> Q {
-        SvF64::derivative(q, omega)
+        // ½ q ⊗ (0, ω): ω in the body frame, the other convention.
+        SvF64::mul(q, [0.0, omega[0], omega[1], omega[2]]).map(|x| 0.5 * x)
     }
     fn omega_matrix(omega: V) -> [[f64; 4]; 4] {
         SvF64::omega_matrix(omega)
@@ -195,8 +207,8 @@ impl Api for Literal {
 }
 
 #[test]
-fn the_checks_catch_the_tables_literal_formulas() {
-    let checks = code::checks_of::<Literal>(&options(200));
+fn the_checks_catch_the_tables_literal_formulas_and_plausible_bugs() {
+    let checks = code::checks_of::<Mutant<false>>(&options(200));
     let failed = |name: &str, claim_start: &str| {
         checks.iter().any(|c| {
             c.name == name
@@ -221,6 +233,20 @@ fn the_checks_catch_the_tables_literal_formulas() {
     assert!(failed("slerp", "slerp(q1, q2, 1) = q2"));
     // The rotation vector's axis as written is 0/0 at phi = 0 (the identity's round trip).
     assert!(failed("to_rotation_vector", "|to_rotation_vector(q)| ≤ π"));
+    assert!(failed(
+        "from_rotation_vector",
+        "from_rotation_vector(phi) = (cos"
+    ));
+    // The plausible bugs.
+    assert!(failed("identity", "identity() is (1, 0)"));
+    assert!(failed("dot", "dot(a, b) = s₀ s₁ + v₀ᵀ v₁"));
+    assert!(failed("unit_inverse", "unit_inverse(q) is (s, -v)"));
+    assert!(failed("derivative", "derivative(q, ω) = ½ (0, ω) ⊗ q"));
+    // The product in the other order (JPL's), found against its definition.
+    let jpl = code::checks_of::<Mutant<true>>(&options(200));
+    assert!(jpl.iter().any(|c| c.name == "mul"
+        && c.claim.starts_with("mul(a, b) = a ⊗ b")
+        && c.status == Status::Failed));
     // The functions left as generated still pass.
     let kept: Vec<_> = checks
         .iter()

@@ -66,6 +66,25 @@ pub(super) fn motion_inputs<A: Api>() -> Inputs<(Q, V, f64)> {
     (hard, random)
 }
 
+/// (q0, ω, t) inputs whose rotation vector ωt is at most 20 long (the range of
+/// from_rotation_vector's reference check): q0 nonzero of 10⁻³..10³, ω along random axes.
+pub(super) fn rotation_motion_inputs<A: Api>() -> Inputs<(Q, V, f64)> {
+    let hard = triples(
+        &nonzero_s::<A>(),
+        &vec_s::<A>()[..5],
+        &scalars_s::<A>(&[0.0, 1.0, -1.5, 1e-9]),
+    );
+    let random = (
+        nonzero_quat(3.0),
+        super::strategies::unit_vec(),
+        scalar(-10.0, 10.0, vec![0.0, 1e-9]),
+        scalar(-2.0, 2.0, vec![0.0, 1.0]),
+    )
+        .prop_map(|(q, a, w, t)| (store::<A>(q), round3::<A>(a.map(|x| x * w)), A::round(t)))
+        .boxed();
+    (hard, random)
+}
+
 /// (q0, ω, t) inputs for the finite differences: ω of 10⁻⁸..10^1.5 (w|t| up to ~100, where a
 /// difference quotient in f32 still says something), t in [-2, 3).
 pub(super) fn fd_inputs<A: Api>() -> Inputs<(Q, V, f64)> {

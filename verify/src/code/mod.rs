@@ -114,7 +114,7 @@ mod tests {
         let mut suite = Suite::<SvF64>::new();
         rows::register(&mut suite);
         let ids = suite.ids();
-        assert_eq!(ids.len(), 52);
+        assert_eq!(ids.len(), 60);
         let mut seen = std::collections::BTreeSet::new();
         let shared: Vec<_> = ids.iter().filter(|id| !seen.insert(**id)).collect();
         assert!(shared.is_empty(), "ids used twice: {shared:?}");

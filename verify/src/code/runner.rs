@@ -74,6 +74,12 @@ pub(super) struct Def<T> {
     /// Unique among the checks, the property's name: the seed of the check's random cases
     /// derives from it ([`seed_bytes`]).
     pub id: &'static str,
+    /// The check measures the function's accuracy: it compares the function's result with the
+    /// value it must have, known apart from it (a reference in higher precision, an exact value,
+    /// the start of a round trip), relative to that value's size. A property that combines
+    /// results (a norm, an identity between functions, a derivative) measures no accuracy. The
+    /// accuracy file ([`quatspec_core::accuracy`]) takes its figures from these checks only.
+    pub accuracy: bool,
     pub row: u32,
     /// The generated function under test.
     pub name: &'static str,
@@ -219,6 +225,7 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
         row: def.row,
         layout: A::LAYOUT,
         name: def.name.to_string(),
+        accuracy: def.accuracy,
         scalar: A::SCALAR,
         subject: Subject::Code,
         claim: crate::with_defined_note(def.claim.to_string(), cases, undefined),
@@ -284,6 +291,7 @@ mod tests {
     fn def(id: &'static str) -> Def<(f64,)> {
         Def {
             id,
+            accuracy: true,
             row: 1,
             name: "f",
             claim: "f(t) = 0",

@@ -19,6 +19,7 @@ pub(super) fn register<A: Api>(s: &mut Suite<A>) {
 fn cross_as_the_table<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "cross_as_the_table",
+        accuracy: true,
         row: 5,
         name: "cross",
         claim: "cross(a, b) = ½(a ⊗ b - b* ⊗ a*) (double-double), relative to |a||b|; \

@@ -21,6 +21,7 @@ pub(super) fn register<A: Api>(s: &mut Suite<A>) {
 pub(in crate::code) fn angular_velocity_round_trip<A: Api>() -> Def<(Q, V)> {
     Def {
         id: "angular_velocity_round_trip",
+        accuracy: true,
         row: 11,
         name: "angular_velocity",
         claim: "angular_velocity(q, derivative(q, ω)) = ω for nonzero q, relative to |ω|; \
@@ -48,6 +49,7 @@ pub(in crate::code) fn angular_velocity_round_trip<A: Api>() -> Def<(Q, V)> {
 fn angular_velocity_scalar_zero<A: Api>() -> Def<(Q, V)> {
     Def {
         id: "angular_velocity_scalar_zero",
+        accuracy: false,
         row: 11,
         name: "angular_velocity",
         claim: "scalar part of 2·mul(derivative(q, ω), inverse(q)) = 0, relative to |ω|; \

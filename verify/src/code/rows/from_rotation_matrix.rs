@@ -22,6 +22,7 @@ pub(super) fn register<A: Api>(s: &mut Suite<A>) {
 fn try_from_rotation_matrix_guard<A: Api>() -> Def<(M3,)> {
     Def {
         id: "try_from_rotation_matrix_guard",
+        accuracy: false,
         row: 9,
         name: "try_from_rotation_matrix",
         claim: "try_from_rotation_matrix(m) is Some(from_rotation_matrix(m)) bit for bit \
@@ -138,6 +139,7 @@ fn rotation_matrix_of(q: &Q) -> M3 {
 pub(in crate::code) fn rotation_matrix_round_trip<A: Api>() -> Def<(Q,)> {
     Def {
         id: "rotation_matrix_round_trip",
+        accuracy: true,
         row: 9,
         name: "from_rotation_matrix",
         claim: "from_rotation_matrix(to_rotation_matrix(q)) = ±q with s >= 0, unit q; \

@@ -1,15 +1,72 @@
 //! Row 14 of the table, the integral: integrate's norm and derivative, and the bounds of the
 //! rotation factor that step (row 12) shares.
 
-use crate::code::api::{Api, Q, V};
-use crate::code::error_model::{dist, gamma, norm, norm_minus, sumsq, Compared, EPS64};
-use crate::code::inputs::{fd_inputs, motion_inputs};
+use crate::code::api::{store_exact, Api, Q, V};
+use crate::code::error_model::{dd, dist, gamma, norm, norm_minus, sumsq, Compared, EPS64, U64};
+use crate::code::inputs::{fd_inputs, motion_inputs, rotation_motion_inputs};
+use crate::code::reference::{hamilton_dd, math_dd, DD_REFERENCE_ERROR};
 use crate::code::runner::{Def, Suite};
 
 /// The row's checks, in the report's order.
 pub(super) fn register<A: Api>(s: &mut Suite<A>) {
     s.add(integrate_norm::<A>());
+    s.add(integrate_reference::<A>());
     s.add(integrate_derivative::<A>());
+}
+
+/// exp(t/2 Ω(ω)) q0 = (cos x, sin x ω/|ω|) ⊗ q0 with x = |ω||t|/2, the factor in f64 and the
+/// product in double-double ([`hamilton_dd`]), in A's storage order.
+pub(super) fn motion_reference<A: Api>(q0: &Q, omega: &V, t: f64) -> Q {
+    let n = norm(omega);
+    let x = 0.5 * n * t.abs();
+    let (sn, c) = x.sin_cos();
+    let k = if n > 0.0 { t.signum() * sn / n } else { 0.0 };
+    let r = [dd(c), dd(k * omega[0]), dd(k * omega[1]), dd(k * omega[2])];
+    let p = hamilton_dd(r, math_dd::<A>(q0));
+    store_exact::<A>(std::array::from_fn(|i| p[i].value()))
+}
+
+/// The error of [`motion_reference`] relative to |q0|: the half angle x is off by 2u₆₄ x (|ω|
+/// and its product by t), cos and sin by 1 ulp each, the direction ω/|ω| by 2u₆₄: the factor is
+/// within √2 (4 + 2x)u₆₄ ≤ (6 + 3x)u₆₄ of r(x), and the product adds [`DD_REFERENCE_ERROR`].
+pub(super) fn motion_reference_error(x: f64) -> f64 {
+    (6.0 + 3.0 * x) * U64 + DD_REFERENCE_ERROR
+}
+
+/// integrate's error relative to |q0| at the half angle x = |ω||t|/2: the factor is within R
+/// of r(x̂) ([`rotation_factor_deviation`]), x̂ within ρx of x ([`half_angle_relative_error`]),
+/// and the product adds 2γ(4)(1 + R) ([`integrate_norm`]).
+pub(super) fn integrate_error(x: f64, eps: f64) -> f64 {
+    let r = rotation_factor_deviation(eps);
+    r + half_angle_relative_error(eps) * x + 2.0 * gamma(4.0, eps) * (1.0 + r)
+}
+
+/// integrate(q0, ω, t) = exp(t/2 Ω(ω)) q0 against [`motion_reference`], distance relative to
+/// |q0|, |ωt| up to 20: within [`integrate_error`] and the reference's own error.
+fn integrate_reference<A: Api>() -> Def<(Q, V, f64)> {
+    Def {
+        id: "integrate_reference",
+        accuracy: true,
+        row: 14,
+        name: "integrate",
+        claim: "integrate(q0, ω, t) = (cos x, sin x ω/|ω|) ⊗ q0, x = |ωt|/2 (f64 factor, \
+                double-double product), relative to |q0|, |ωt| up to 20; \
+                tol 8.5u + 3.5u·x + 2γ(4) + (6 + 3x)u₆₄ + 2ε₆₄",
+        params: &["q0", "omega", "t"],
+        inputs: rotation_motion_inputs::<A>,
+        eval: |&(q0, omega, t)| {
+            let want = motion_reference::<A>(&q0, &omega, t);
+            let got = A::integrate(q0, omega, t);
+            let x = 0.5 * norm(&omega) * t.abs();
+            let tol = integrate_error(x, A::EPS) + motion_reference_error(x);
+            Some(Compared::new(
+                dist(&got, &want) / norm(&q0),
+                tol,
+                &got,
+                &want,
+            ))
+        },
+    }
 }
 
 /// The bound on ||r| - 1| for the rotation factor r = (cos x, sin(x) ẑ) that integrate builds,
@@ -40,6 +97,7 @@ pub(super) fn half_angle_relative_error(eps: f64) -> f64 {
 fn integrate_norm<A: Api>() -> Def<(Q, V, f64)> {
     Def {
         id: "integrate_norm",
+        accuracy: false,
         row: 14,
         name: "integrate",
         claim: "|integrate(q0, ω, t)| = |q0|, ω t from 0 to 1e9; tol 8.5u + 2γ(4)(1 + 8.5u)",
@@ -112,6 +170,7 @@ pub(super) fn finite_difference<A: Api>(
 fn integrate_derivative<A: Api>() -> Def<(Q, V, f64)> {
     Def {
         id: "integrate_derivative",
+        accuracy: false,
         row: 14,
         name: "integrate",
         claim:

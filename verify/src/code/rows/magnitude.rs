@@ -29,6 +29,7 @@ pub(super) fn norm_error(eps: f64) -> f64 {
 fn norm_of_q<A: Api>() -> Def<(Q,)> {
     Def {
         id: "norm_of_q",
+        accuracy: true,
         row: 2,
         name: "norm",
         claim: "norm(q) = |q| for q of every magnitude and at the ends of the range; tol 5u",
@@ -60,6 +61,7 @@ fn norm_of_q<A: Api>() -> Def<(Q,)> {
 fn norm_squared_of_q<A: Api>() -> Def<(Q,)> {
     Def {
         id: "norm_squared_of_q",
+        accuracy: true,
         row: 2,
         name: "norm_squared",
         claim: "norm_squared(q) = s² + |v|² (double-double), where it and its squares are \
@@ -99,6 +101,7 @@ fn norm_squared_of_q<A: Api>() -> Def<(Q,)> {
 fn normalize_direction<A: Api>() -> Def<(Q,)> {
     Def {
         id: "normalize_direction",
+        accuracy: true,
         row: 2,
         name: "normalize",
         claim: "normalize(q) = q/|q| for every finite nonzero q, subnormal and overflowing \
@@ -129,6 +132,7 @@ fn normalize_direction<A: Api>() -> Def<(Q,)> {
 fn try_normalize_guard<A: Api>() -> Def<(Q,)> {
     Def {
         id: "try_normalize_guard",
+        accuracy: false,
         row: 2,
         name: "try_normalize",
         claim: "try_normalize(q) is None exactly where |q| is 0 or not finite in T, else \

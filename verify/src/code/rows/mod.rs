@@ -7,6 +7,7 @@ mod cross_product;
 mod derivative;
 mod frame_motion;
 mod from_rotation_matrix;
+mod inner_product;
 mod integral;
 mod magnitude;
 mod multiplication;
@@ -30,6 +31,7 @@ pub(super) fn register<A: Api>(s: &mut Suite<A>) {
     composition::register(s);
     magnitude::register(s);
     transformations::register(s);
+    inner_product::register(s);
     cross_product::register(s);
     multiplication::register(s);
     rotation::register(s);

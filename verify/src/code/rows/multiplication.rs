@@ -1,16 +1,48 @@
-//! Row 6 of the table, multiplication: the product's norm and its left and right matrices.
+//! Row 6 of the table, multiplication: the product against its definition, its norm, and its
+//! left and right matrices.
 
+use crate::code::api::store_exact;
 use crate::code::api::{Api, Q};
+use crate::code::error_model::dist;
 use crate::code::error_model::{gamma, max_abs_diff, norm, norm_minus, sumsq, Compared, EPS64};
 use crate::code::inputs::general_pair;
-use crate::code::reference::{col4, col_to_q, mat4};
+use crate::code::reference::{col4, col_to_q, hamilton_dd, mat4, math_dd, DD_REFERENCE_ERROR};
 use crate::code::runner::{Def, Suite};
 
 /// The row's checks, in the report's order.
 pub(super) fn register<A: Api>(s: &mut Suite<A>) {
+    s.add(mul_reference::<A>());
     s.add(mul_norm::<A>());
     s.add(left_matrix_product::<A>());
     s.add(right_matrix_product::<A>());
+}
+
+/// mul(a, b) = a ⊗ b against the Hamilton product in double-double ([`hamilton_dd`]), relative
+/// to |a||b|: each component within γ(4)|a||b| (as in [`mul_norm`]), so 2γ(4)|a||b| over the
+/// four, and [`DD_REFERENCE_ERROR`] for the reference.
+fn mul_reference<A: Api>() -> Def<(Q, Q)> {
+    Def {
+        id: "mul_reference",
+        accuracy: true,
+        row: 6,
+        name: "mul",
+        claim: "mul(a, b) = a ⊗ b (Hamilton product written out, double-double), relative to \
+                |a||b|; tol 2γ(4) + 2ε₆₄",
+        params: &["a", "b"],
+        inputs: general_pair::<A>,
+        eval: |&(a, b)| {
+            let p = hamilton_dd(math_dd::<A>(&a), math_dd::<A>(&b));
+            let want = store_exact::<A>(std::array::from_fn(|c| p[c].value()));
+            let got = A::mul(a, b);
+            let tol = 2.0 * gamma(4.0, A::EPS) + DD_REFERENCE_ERROR;
+            Some(Compared::new(
+                dist(&got, &want) / (norm(&a) * norm(&b)),
+                tol,
+                &got,
+                &want,
+            ))
+        },
+    }
 }
 
 /// |mul(a, b)| = |a| |b|.
@@ -22,6 +54,7 @@ pub(super) fn register<A: Api>(s: &mut Suite<A>) {
 pub(in crate::code) fn mul_norm<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "mul_norm",
+        accuracy: false,
         row: 6,
         name: "mul",
         claim: "|mul(a, b)| = |a||b| (unit and non-unit a, b); tol 2γ(4)",
@@ -46,6 +79,7 @@ pub(in crate::code) fn mul_norm<A: Api>() -> Def<(Q, Q)> {
 fn left_matrix_product<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "left_matrix_product",
+        accuracy: false,
         row: 6,
         name: "left_matrix",
         claim: "left_matrix(a)·b (faer, f64) = mul(a, b), relative to |a||b|; tol γ(4) + γ₆₄(4)",
@@ -65,6 +99,7 @@ fn left_matrix_product<A: Api>() -> Def<(Q, Q)> {
 fn right_matrix_product<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "right_matrix_product",
+        accuracy: false,
         row: 6,
         name: "right_matrix",
         claim: "right_matrix(b)·a (faer, f64) = mul(a, b), relative to |a||b|; tol γ(4) + γ₆₄(4)",

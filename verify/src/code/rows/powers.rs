@@ -43,6 +43,7 @@ pub(super) fn register<A: Api>(s: &mut Suite<A>) {
 fn pow_minus_two<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_minus_two",
+        accuracy: true,
         row: 13,
         name: "pow",
         claim: "pow(q, -2) ⊗ q ⊗ q = 1 (double-double products), q of every magnitude whose \
@@ -74,6 +75,7 @@ fn pow_minus_two<A: Api>() -> Def<(Q,)> {
 fn rotation_vector_of_minus_q<A: Api>() -> Def<(Q,)> {
     Def {
         id: "rotation_vector_of_minus_q",
+        accuracy: false,
         row: 13,
         name: "to_rotation_vector",
         claim: "to_rotation_vector(q) = to_rotation_vector(-q) bit for bit",
@@ -102,6 +104,7 @@ fn rotation_vector_of_minus_q<A: Api>() -> Def<(Q,)> {
 fn rotation_vector_round_trip<A: Api>() -> Def<(Q,)> {
     Def {
         id: "rotation_vector_round_trip",
+        accuracy: true,
         row: 13,
         name: "to_rotation_vector",
         claim: "|to_rotation_vector(q)| ≤ π + 23u and from_rotation_vector(to_rotation_vector(q)) \
@@ -146,6 +149,7 @@ fn pow_error(t: f64, eps: f64) -> f64 {
 fn pow_zero<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_zero",
+        accuracy: true,
         row: 13,
         name: "pow",
         claim: "pow(q, 0) = identity() exactly, nonzero q; tol 0",
@@ -163,6 +167,7 @@ fn pow_zero<A: Api>() -> Def<(Q,)> {
 fn pow_one<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_one",
+        accuracy: true,
         row: 13,
         name: "pow",
         claim: "pow(q, 1) = q, nonzero q, relative to |q|; tol P(1) = (22.75 + 3π)u",
@@ -205,6 +210,7 @@ fn pow_one<A: Api>() -> Def<(Q,)> {
 fn exp_of_log<A: Api>() -> Def<(Q,)> {
     Def {
         id: "exp_of_log",
+        accuracy: true,
         row: 13,
         name: "exp",
         claim: "exp(log(q)) = q, nonzero q, relative to |q|; tol (18.25 + 9π + 3|ln|q||)u",
@@ -233,6 +239,7 @@ fn exp_of_log<A: Api>() -> Def<(Q,)> {
 fn pow_zero_whole_range<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_zero_whole_range",
+        accuracy: true,
         claim: "pow(q, 0) = identity() exactly, |q| over the whole range; tol 0",
         inputs: ends_one::<A>,
         ..pow_zero::<A>()
@@ -243,6 +250,7 @@ fn pow_zero_whole_range<A: Api>() -> Def<(Q,)> {
 fn pow_one_whole_range<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_one_whole_range",
+        accuracy: true,
         claim: "pow(q, 1) = q, |q| over the whole range, relative to |q|; tol P(1)",
         inputs: ends_one::<A>,
         ..pow_one::<A>()
@@ -254,6 +262,7 @@ fn pow_one_whole_range<A: Api>() -> Def<(Q,)> {
 fn exp_of_log_whole_range<A: Api>() -> Def<(Q,)> {
     Def {
         id: "exp_of_log_whole_range",
+        accuracy: true,
         name: "log",
         claim: "exp(log(q)) = q, |q| over the whole range, relative to |q|; \
                 tol (18.25 + 9π + 3|ln|q||)u",
@@ -277,6 +286,7 @@ fn exp_of_log_whole_range<A: Api>() -> Def<(Q,)> {
 fn log_reference<A: Api>() -> Def<(Q,)> {
     Def {
         id: "log_reference",
+        accuracy: true,
         row: 13,
         name: "log",
         claim: "log(q) = (ln|q|, atan2(|v|, s) v/|v|) from q scaled exactly (f64), |q| over \
@@ -320,6 +330,7 @@ fn log_reference<A: Api>() -> Def<(Q,)> {
 fn pow_norm<A: Api>() -> Def<(Q, f64)> {
     Def {
         id: "pow_norm",
+        accuracy: false,
         row: 13,
         name: "pow",
         claim: "|pow(q, t)| = 1 for unit q, t in [-50, 50]; tol |t||η|/2 + 5u|t| + 9.5u",
@@ -356,6 +367,7 @@ fn pow_norm<A: Api>() -> Def<(Q, f64)> {
 fn pow_add<A: Api>() -> Def<(Q, f64, f64)> {
     Def {
         id: "pow_add",
+        accuracy: false,
         row: 13,
         name: "pow",
         claim: "mul(pow(q, a), pow(q, b)) = pow(q, a + b), nonzero q, relative to |q|^(a+b); \

@@ -25,6 +25,7 @@ pub(super) fn register<A: Api>(s: &mut Suite<A>) {
 fn rotate_norm<A: Api>() -> Def<(Q, V)> {
     Def {
         id: "rotate_norm",
+        accuracy: false,
         row: 7,
         name: "rotate",
         claim: "|rotate(q, p)| = |p| for unit q, relative to |p|; tol √3(4γ(3) + 5γ(2)) + 2|η|",
@@ -54,6 +55,7 @@ fn rotate_norm<A: Api>() -> Def<(Q, V)> {
 fn rotate_sandwich<A: Api>() -> Def<(Q, V)> {
     Def {
         id: "rotate_sandwich",
+        accuracy: true,
         row: 7,
         name: "rotate",
         claim: "rotate(q, p) = q ⊗ (0, p) ⊗ q* (Hamilton product written out, double-double), \
@@ -83,6 +85,7 @@ fn sandwich<A: Api>(out: V, want: V, q: &Q, p: &V) -> Option<Compared> {
 fn rotate_inverse_sandwich<A: Api>() -> Def<(Q, V)> {
     Def {
         id: "rotate_inverse_sandwich",
+        accuracy: true,
         row: 7,
         name: "rotate_inverse",
         claim: "rotate_inverse(q, p) = q* ⊗ (0, p) ⊗ q (double-double), relative to |p|; \

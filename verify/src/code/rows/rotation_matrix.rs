@@ -36,6 +36,7 @@ fn rotation_matrix_entry_error(eps: f64) -> f64 {
 fn rotation_matrix_applies_the_rotation<A: Api>() -> Def<(Q, V)> {
     Def {
         id: "rotation_matrix_applies_the_rotation",
+        accuracy: true,
         row: 8,
         name: "to_rotation_matrix",
         claim: "to_rotation_matrix(q)·p = q ⊗ (0, p) ⊗ q* (double-double), relative to |p|; \
@@ -71,6 +72,7 @@ fn rotation_matrix_applies_the_rotation<A: Api>() -> Def<(Q, V)> {
 fn rotation_matrix_orthogonal<A: Api>() -> Def<(Q,)> {
     Def {
         id: "rotation_matrix_orthogonal",
+        accuracy: false,
         row: 8,
         name: "to_rotation_matrix",
         claim: "R Rᵀ = I for R = to_rotation_matrix(q), unit q (faer, f64), max entry; \
@@ -109,6 +111,7 @@ fn rotation_matrix_orthogonal<A: Api>() -> Def<(Q,)> {
 fn rotation_matrix_determinant<A: Api>() -> Def<(Q,)> {
     Def {
         id: "rotation_matrix_determinant",
+        accuracy: false,
         row: 8,
         name: "to_rotation_matrix",
         claim: "det R = 1 for R = to_rotation_matrix(q), unit q (faer LU, f64); \
@@ -146,6 +149,7 @@ const AXIS_MIN_V: f64 = 1e-3;
 fn rotation_matrix_axis<A: Api>() -> Def<(Q,)> {
     Def {
         id: "rotation_matrix_axis",
+        accuracy: false,
         row: 8,
         name: "to_rotation_matrix",
         claim: "the eigenvector of R = to_rotation_matrix(q) for eigenvalue 1 (faer eigen, \

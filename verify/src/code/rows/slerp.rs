@@ -51,6 +51,7 @@ fn wrap(x: f64) -> f64 {
 fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
     Def {
         id: "slerp_norm",
+        accuracy: false,
         row: 14,
         name: "slerp",
         claim: "|slerp(q1, q2, λ)| = 1 for unit q1, q2, λ in [-3, 4); \
@@ -75,6 +76,7 @@ fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
 fn slerp_start<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "slerp_start",
+        accuracy: true,
         row: 14,
         name: "slerp",
         claim: "slerp(q1, q2, 0) = q1 exactly; tol 0",
@@ -96,6 +98,7 @@ fn slerp_start<A: Api>() -> Def<(Q, Q)> {
 fn slerp_end<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "slerp_end",
+        accuracy: true,
         row: 14,
         name: "slerp",
         claim: "slerp(q1, q2, 1) = q2; tol (|η1| + |η2|)/2 + 4γ(4) + (8 + π)u",
@@ -141,6 +144,7 @@ fn slerp_angle_error(eps: f64) -> f64 {
 pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
     Def {
         id: "slerp_constant_rate",
+        accuracy: false,
         row: 14,
         name: "slerp",
         claim: "angle(slerp(λ1), slerp(λ2)) = |λ1 - λ2|·angle(q1, q2) (mod 2π into [0, π]), \
@@ -182,6 +186,7 @@ pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
 fn slerp_at_plus_minus<A: Api>() -> Def<(Q, f64)> {
     Def {
         id: "slerp_at_plus_minus",
+        accuracy: true,
         row: 14,
         name: "slerp",
         claim: "slerp is finite for q2 = ±q1, and slerp(q1, q1, λ) = q1 exactly; tol 0",
@@ -249,6 +254,7 @@ fn shortest_partner<A: Api>(q1: Q, q2: Q) -> Q {
 fn slerp_shortest_norm<A: Api>() -> Def<(Q, Q, f64)> {
     Def {
         id: "slerp_shortest_norm",
+        accuracy: false,
         row: 14,
         name: "slerp_shortest",
         claim: "|slerp_shortest(q1, q2, λ)| = 1 for unit q1, q2, λ in [-3, 4); tol \
@@ -283,6 +289,7 @@ fn slerp_shortest_norm<A: Api>() -> Def<(Q, Q, f64)> {
 fn slerp_shortest_at_plus_minus<A: Api>() -> Def<(Q, f64)> {
     Def {
         id: "slerp_shortest_at_plus_minus",
+        accuracy: true,
         row: 14,
         name: "slerp_shortest",
         claim: "slerp_shortest(q1, ±q1, λ) = q1; tol (|λ(λ-1)|(|η1| + γ(4))·1.001 \
@@ -311,6 +318,7 @@ fn slerp_shortest_at_plus_minus<A: Api>() -> Def<(Q, f64)> {
 fn slerp_shortest_start<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "slerp_shortest_start",
+        accuracy: true,
         row: 14,
         name: "slerp_shortest",
         claim: "slerp_shortest(q1, q2, 0) = q1 exactly; tol 0",
@@ -333,6 +341,7 @@ fn slerp_shortest_start<A: Api>() -> Def<(Q, Q)> {
 fn slerp_shortest_end<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "slerp_shortest_end",
+        accuracy: true,
         row: 14,
         name: "slerp_shortest",
         claim: "slerp_shortest(q1, q2, 1) = σq2, σ = -1 where dot(q1, q2) < 0; \
@@ -369,6 +378,7 @@ fn slerp_shortest_end<A: Api>() -> Def<(Q, Q)> {
 fn slerp_shortest_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
     Def {
         id: "slerp_shortest_rate",
+        accuracy: false,
         row: 14,
         name: "slerp_shortest",
         claim: "angle(slerp_shortest(λ1), slerp_shortest(λ2)) = |λ1 - λ2|·angle(q1, σq2), \
@@ -437,6 +447,7 @@ fn slerp_shortest_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
 fn slerp_shortest_close<A: Api>() -> Def<(Q, Q, f64)> {
     Def {
         id: "slerp_shortest_close",
+        accuracy: true,
         row: 14,
         name: "slerp_shortest",
         claim: "slerp_shortest(q1, q2, λ) = W₁q1 + W₂σq2 (exact weights) for close pairs, \

@@ -2,16 +2,20 @@
 //! derivative.
 
 use crate::code::api::{Api, Q, V};
-use crate::code::error_model::{gamma, max_abs_diff, norm, norm_minus, sumsq, Compared};
-use crate::code::inputs::{fd_inputs, motion_inputs};
+use crate::code::error_model::{dist, gamma, max_abs_diff, norm, norm_minus, sumsq, Compared};
+use crate::code::inputs::{fd_inputs, motion_inputs, rotation_motion_inputs};
 use crate::code::runner::{Def, Suite};
 
-use super::integral::{finite_difference, half_angle_relative_error, rotation_factor_deviation};
+use super::integral::{
+    finite_difference, half_angle_relative_error, integrate_error, motion_reference,
+    motion_reference_error, rotation_factor_deviation,
+};
 
 /// The row's checks, in the report's order.
 pub(super) fn register<A: Api>(s: &mut Suite<A>) {
     s.add(step_norm::<A>());
     s.add(step_equals_integrate::<A>());
+    s.add(step_reference::<A>());
     s.add(step_derivative::<A>());
 }
 
@@ -57,6 +61,7 @@ fn step_rounding(m: f64, eps: f64) -> f64 {
 fn step_norm<A: Api>() -> Def<(Q, V, f64)> {
     Def {
         id: "step_norm",
+        accuracy: false,
         row: 12,
         name: "step",
         claim: "|step(q, ω, h)| = |q|, ω h from 0 to 1e9; tol 14u·m² + 2γ(3)m + u, \
@@ -88,6 +93,7 @@ fn step_norm<A: Api>() -> Def<(Q, V, f64)> {
 fn step_equals_integrate<A: Api>() -> Def<(Q, V, f64)> {
     Def {
         id: "step_equals_integrate",
+        accuracy: false,
         row: 12,
         name: "step",
         claim: "step(q, ω, h) = integrate(q, ω, h), componentwise relative to |q|; \
@@ -98,14 +104,50 @@ fn step_equals_integrate<A: Api>() -> Def<(Q, V, f64)> {
             let a = A::step(q, omega, h);
             let b = A::integrate(q, omega, h);
             let err = max_abs_diff(&a, &b) / norm(&q);
-            let eps = A::EPS;
-            let u = eps / 2.0;
-            let m = step_delta_bound(0.5 * h.abs() * norm(&omega), eps);
-            let tol = 15.1 * u
-                + gamma(4.0, eps) * (1.0 + rotation_factor_deviation(eps))
-                + gamma(3.0, eps) * m
-                + u * (1.0 + step_factor_deviation(m, eps));
+            let tol = step_integrate_tolerance(0.5 * h.abs() * norm(&omega), A::EPS);
             Some(Compared::new(err, tol, &a, &b))
+        },
+    }
+}
+
+/// The tolerance of [`step_equals_integrate`] at the half angle x, componentwise relative to |q|.
+fn step_integrate_tolerance(x: f64, eps: f64) -> f64 {
+    let u = eps / 2.0;
+    let m = step_delta_bound(x, eps);
+    15.1 * u
+        + gamma(4.0, eps) * (1.0 + rotation_factor_deviation(eps))
+        + gamma(3.0, eps) * m
+        + u * (1.0 + step_factor_deviation(m, eps))
+}
+
+/// step(q, ω, h) = (cos x, sin x ω/|ω|) ⊗ q, x = |ωh|/2, against the reference of integrate
+/// (row 14), distance relative to |q|, |ωh| up to 20. By the triangle inequality through
+/// integrate: within [`step_integrate_tolerance`] of it in each component (twice that in norm,
+/// over four components), and integrate within its own error of the reference.
+fn step_reference<A: Api>() -> Def<(Q, V, f64)> {
+    Def {
+        id: "step_reference",
+        accuracy: true,
+        row: 12,
+        name: "step",
+        claim: "step(q, ω, h) = (cos x, sin x ω/|ω|) ⊗ q, x = |ωh|/2 (f64 factor, \
+                double-double product), relative to |q|, |ωh| up to 20; tol twice that of \
+                step = integrate, plus integrate's against the same reference",
+        params: &["q", "omega", "h"],
+        inputs: rotation_motion_inputs::<A>,
+        eval: |&(q, omega, h)| {
+            let want = motion_reference::<A>(&q, &omega, h);
+            let got = A::step(q, omega, h);
+            let x = 0.5 * norm(&omega) * h.abs();
+            let tol = 2.0 * step_integrate_tolerance(x, A::EPS)
+                + integrate_error(x, A::EPS)
+                + motion_reference_error(x);
+            Some(Compared::new(
+                dist(&got, &want) / norm(&q),
+                tol,
+                &got,
+                &want,
+            ))
         },
     }
 }
@@ -115,6 +157,7 @@ fn step_equals_integrate<A: Api>() -> Def<(Q, V, f64)> {
 fn step_derivative<A: Api>() -> Def<(Q, V, f64)> {
     Def {
         id: "step_derivative",
+        accuracy: false,
         row: 12,
         name: "step",
         claim: "central difference of step(q, ω, ·) at h = derivative(step(q, ω, h), ω), \

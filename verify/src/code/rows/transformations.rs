@@ -11,38 +11,47 @@ use super::magnitude::guarded;
 /// The row's checks, in the report's order.
 pub(super) fn register<A: Api>(s: &mut Suite<A>) {
     s.add(conjugate_exactly::<A>());
+    s.add(unit_inverse_exactly::<A>());
     s.add(inverse_times_q::<A>());
     s.add(try_inverse_guard::<A>());
 }
 
-/// conjugate(q) and unit_inverse(q) negate the vector part and keep s, bit for bit (both
-/// results in one: conjugate's components, then unit_inverse's).
+/// conjugate(q) negates the vector part and keeps s, bit for bit: negation is exact.
 fn conjugate_exactly<A: Api>() -> Def<(Q,)> {
     Def {
         id: "conjugate_exactly",
+        accuracy: true,
         row: 3,
         name: "conjugate",
-        claim: "conjugate(q) and unit_inverse(q) are (s, -v) bit for bit, NaN and infinite \
-                components included",
+        claim: "conjugate(q) is (s, -v) bit for bit, NaN and infinite components included",
         params: &["q"],
         inputs: extreme_one::<A>,
-        eval: |&(q,)| {
-            let want = conjugate_stored::<A>(&q);
-            let (c, u) = (A::conjugate(q), A::unit_inverse(q));
-            let got: Vec<f64> = c.iter().chain(&u).copied().collect();
-            let want: Vec<f64> = want.iter().chain(&want).copied().collect();
-            let same = got
-                .iter()
-                .zip(&want)
-                .all(|(a, b)| a.to_bits() == b.to_bits());
-            Some(Compared::new(
-                if same { 0.0 } else { f64::INFINITY },
-                0.0,
-                &got,
-                &want,
-            ))
-        },
+        eval: |&(q,)| Some(negates_the_vector_part::<A>(A::conjugate(q), &q)),
     }
+}
+
+/// unit_inverse(q) is q*, bit for bit, whatever q's norm (its `#[unit]` is what makes it q⁻¹).
+fn unit_inverse_exactly<A: Api>() -> Def<(Q,)> {
+    Def {
+        id: "unit_inverse_exactly",
+        accuracy: true,
+        row: 3,
+        name: "unit_inverse",
+        claim: "unit_inverse(q) is (s, -v) bit for bit, NaN and infinite components included",
+        params: &["q"],
+        inputs: extreme_one::<A>,
+        eval: |&(q,)| Some(negates_the_vector_part::<A>(A::unit_inverse(q), &q)),
+    }
+}
+
+/// `got` is q with its vector part negated, bit for bit: error 0, else infinite.
+fn negates_the_vector_part<A: Api>(got: Q, q: &Q) -> Compared {
+    let want = conjugate_stored::<A>(q);
+    let same = got
+        .iter()
+        .zip(&want)
+        .all(|(a, b)| a.to_bits() == b.to_bits());
+    Compared::new(if same { 0.0 } else { f64::INFINITY }, 0.0, &got, &want)
 }
 
 /// inverse(q) ⊗ q = 1, the product taken with [`hamilton_dd`], for q of every magnitude the
@@ -58,6 +67,7 @@ fn conjugate_exactly<A: Api>() -> Def<(Q,)> {
 fn inverse_times_q<A: Api>() -> Def<(Q,)> {
     Def {
         id: "inverse_times_q",
+        accuracy: true,
         row: 3,
         name: "inverse",
         claim: "inverse(q) ⊗ q = 1 (double-double product), q of every magnitude and at the \
@@ -87,6 +97,7 @@ fn subnormal_floor<A: Api>(q: &Q) -> f64 {
 fn try_inverse_guard<A: Api>() -> Def<(Q,)> {
     Def {
         id: "try_inverse_guard",
+        accuracy: false,
         row: 3,
         name: "try_inverse",
         claim: "try_inverse(q) is None exactly where |q| is 0 or not finite in T, else \
