@@ -163,7 +163,7 @@ impl Graph {
     /// already (read by another node), `(c·y)·x` built before is returned, and otherwise
     /// `(c·x)·y` stays as written: both doubled factors are formed for other products, and the
     /// form met first is kept (to_rotation_matrix's 2x·y, 2x·z and 2y·z, after 2x·x, 2y·y and
-    /// 2z·z: BENCHMARKS.md, 44). Where `c·x` is not in use yet, moving c keeps it from being
+    /// 2z·z, as its implementation writes them). Where `c·x` is not in use yet, moving c keeps it from being
     /// formed for this product alone (2y·y + 2x·y takes 2y·y and 2y·x: no 2x).
     /// Otherwise `scale_first` decides, and `c·y` is formed if it picks `y`.
     fn moved_scale(&mut self, c: Rational, y: Id, x: Id, cx: Id) -> Option<Id> {
