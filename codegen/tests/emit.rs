@@ -469,9 +469,8 @@ fn an_unlikely_branch_takes_a_lane_form_for_its_likely_arm() {
 
 /// A function whose result is a branch's values returns them from each arm: from_rotation_matrix
 /// (four arms, nested) and normalize (an out-of-line arm) bind no tuple to assemble the result
-/// after the branch, which cost sv's f32 from_rotation_matrix 25 shuffles where the arrays take
-/// 17 (BENCHMARKS.md, 19); in the vs layout too, where the result takes the branch's values in
-/// another order. The functions still compile and run in the other tests.
+/// after the branch, which costs shuffles the arrays do not; in the vs layout too, where the
+/// result takes the branch's values in another order. The functions still compile and run in the other tests.
 #[test]
 fn a_result_that_is_a_branch_is_returned_from_its_arms() {
     let dir = scratch("branch_tail");
@@ -695,16 +694,15 @@ fn identifiers(line: &str) -> Vec<&str> {
 /// first call (work no call's result waits for comes after the calls: the test above): every float register
 /// is caller-saved, so the compiler keeps code on its side of a call, and from_rotation_vector's
 /// n + z written in the expression after the sincos was added after it, on the way to the
-/// division (BENCHMARKS.md, 26). Checked on f64 bodies (the f32 ones end in lane forms) without
+/// division. Checked on f64 bodies (the f32 ones end in lane forms) without
 /// an out-of-line arm (log's has calls of its own, emitted before the hot path), region by
 /// region: after the first line with a call in a region, every one-line `let` of it calls the
 /// library or reads a name bound by such a line. An arm of an `if` is a region of its own, as
 /// the emitter sorts it: its work cannot move before the branch, so a call before the `if` does
-/// not count in the arm (exp calls exp(s) before the branch whose arms take the square root,
-/// 28; with the call in each arm after the root it measured the same, 13.1-13.2 ns).
+/// not count in the arm (exp calls exp(s) before the branch whose arms take the square root).
 /// Work that no call's result waits for is emitted after the calls, not before them: before a
 /// call it is live across it, and the compiler stored log's atan terms around the branch of its
-/// ln call even where that branch was not taken (BENCHMARKS.md, 42). Work the call's arm reads
+/// ln call even where that branch was not taken. Work the call's arm reads
 /// stays before it, and work after the call that reads an earlier value keeps that value bound
 /// before the call (`work_that_waits_for_no_call_comes_before_the_first`).
 /// A constant with an exact decimal is written as the shortest decimal that reads back as the
@@ -924,11 +922,11 @@ fn work_that_waits_for_no_call_comes_before_the_first() {
 
 /// In a lane form, a product's sign flip goes to a factor from a parameter, not to the product:
 /// the parameter is loaded on entry, so its `xorps` runs while the computed values (step's
-/// sincos) are still on their way, where a flip of the product sat on the path to the result
-/// (step f32 1.05-1.06 -> 1.02-1.04 of glam, BENCHMARKS.md, 27). Checked on the SSE2 bodies of
+/// sincos) are still on their way, where a flip of the product sat on the path to the result.
+/// Checked on the SSE2 bodies of
 /// both layouts: no sign flip takes a product, and none in step or integrate takes a vector made
 /// from the computed values. (A flip is an `xorps`, or in a form of parameters only a product by
-/// ±1, 30.)
+/// ±1.)
 #[test]
 fn sign_flips_go_to_factors_that_are_ready_first() {
     for layout in ["sv", "vs"] {
