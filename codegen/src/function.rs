@@ -78,7 +78,7 @@ fn entry_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String
 /// `lanes`, an `f32` function whose results are a lane form ([`lanes`]) also gets its SSE2
 /// body, used on x86-64. It runs on the caller's thread (its result holds syn's trees, which
 /// cannot cross threads): for specs near the spec's depth limits, call it from a thread with
-/// [`quatspec_core::stack::STACK`], as [`crate::doc::conventions`] does.
+/// [`quatspec_core::stack::STACK`], as [`crate::docs::conventions`] does.
 pub fn generate_function(
     spec: &Spec,
     idx: usize,

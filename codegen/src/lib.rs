@@ -9,10 +9,9 @@
 //! function, `module.rs` a module (with `math.rs`'s `math` module), `text.rs` its text.
 
 pub mod ast;
-pub mod doc;
+pub mod docs;
 mod function;
 pub mod lanes;
-pub mod latex;
 mod math;
 mod module;
 pub mod plan;

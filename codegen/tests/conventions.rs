@@ -4,8 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use quatspec_codegen::doc::{conventions, DOC_COMMAND};
+use quatspec_codegen::docs::{conventions, Audit, DOC_COMMAND};
 use quatspec_codegen::sha256_hex;
+use quatspec_core::layout::Layout;
+use quatspec_core::EntryKind;
 
 fn committed_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../CONVENTIONS.md")
@@ -242,4 +244,103 @@ fn a_deep_formula_is_rendered_in_time_linear_in_its_depth() {
         .recv_timeout(std::time::Duration::from_secs(60))
         .expect("rendering a 64-deep Horner form took over a minute");
     assert!(doc.contains("`probe`"));
+}
+
+/// Cells of Markdown tables: the number of cells of every table line is its header's.
+fn check_tables(doc: &str) {
+    let mut width = None;
+    for (n, line) in doc.lines().enumerate() {
+        if !line.starts_with('|') {
+            width = None;
+            continue;
+        }
+        let mut cells = 0;
+        let mut prev = ' ';
+        for c in line.chars() {
+            if c == '|' && prev != '\\' {
+                cells += 1;
+            }
+            prev = c;
+        }
+        match width {
+            None => width = Some(cells),
+            Some(w) => assert_eq!(w, cells, "line {}: {line}", n + 1),
+        }
+    }
+}
+
+#[test]
+fn renders_both_tables_with_every_row_and_entry() {
+    let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
+    let doc = conventions(&spec, None);
+    check_tables(&doc);
+    for layout in Layout::ALL {
+        let head = format!("layout `{}`\n", layout.name());
+        let start = doc.find(&head).expect("table section");
+        let table = &doc[start..];
+        for row in 1..=14 {
+            assert!(table.contains(&format!("\n| {row} | ")), "row {row}");
+        }
+    }
+    for e in &spec.entries {
+        match e.kind {
+            EntryKind::Public => assert!(doc.contains(&format!("`{}`: $`", e.name))),
+            EntryKind::Literal => assert!(doc.contains(&format!("`table::{}`", e.name))),
+            _ => {}
+        }
+        if let Some(c) = &e.checked {
+            assert!(doc.contains(&format!("| `{}` | checked", c.name)));
+        }
+    }
+    // Deterministic.
+    assert_eq!(doc, conventions(&spec, None));
+    // Every math span is closed and holds no backtick or pipe.
+    for piece in doc.split("$`").skip(1) {
+        let end = piece.find("`$").expect("closed math");
+        let tex = &piece[..end];
+        assert!(!tex.contains('|'), "{tex}");
+    }
+}
+
+#[test]
+fn the_conventions_are_evaluated_from_the_spec() {
+    let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
+    let doc = conventions(&spec, None);
+    assert!(doc.contains("i \\otimes j = k"), "Hamilton: i j = k");
+    assert!(doc.contains("j \\otimes i = -k"));
+    assert!(doc.contains("i \\otimes i = -1"));
+    // A quarter turn about z maps x to y.
+    assert!(doc.contains("to $`\\begin{pmatrix} 0 \\\\ 1 \\\\ 0 \\end{pmatrix}`$"));
+}
+
+#[test]
+fn renders_the_audit_per_row() {
+    let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
+    let a = Audit::parse(&report_of(&sha256_hex(spec.source.as_bytes()))).expect("report");
+    a.check_spec(&spec).expect("same spec");
+    let doc = conventions(&spec, Some(&a));
+    check_tables(&doc);
+    assert!(doc.contains("**finding** (exact)"));
+    assert!(doc.contains("passed (f64, 10009 cases, 2 undefined, max error 1.5e-16"));
+    assert!(doc.contains("**FAILED** (f64"));
+    assert!(doc.contains("`a = [1, 0, 0, 0]`"));
+    assert!(
+        doc.contains("| `x \"quoted\" \\| piped` |"),
+        "the claim in its cell"
+    );
+    assert_ne!(doc, conventions(&spec, None));
+}
+
+/// A report of three checks of rows 5 and 6: a finding with a counterexample, a check passed
+/// with a quoted claim, a failed check.
+fn report_of(hash: &str) -> String {
+    format!(
+        r#"{{ "spec_sha256": "{hash}",
+  "checks": [
+    {{"row": 5, "layout": "sv", "scalar": "exact", "subject": "spec", "name": "cross_as_written", "claim": "cross_as_written equals (0, cross(a.v, b.v))", "status": "finding", "cases": 1, "undefined": 0, "failures": 1, "max_error": 0.0, "tolerance": 0.0, "counterexample": {{"inputs": [{{"name": "a", "type": "Quat", "values": [1.0, 0.0, 0.0, 0.0]}}], "left": ["NaN"], "right": [1.0]}}, "holds_when": "a and b pure (s = 0)"}},
+    {{"row": 5, "layout": "sv", "scalar": "f64", "subject": "code", "name": "cross", "claim": "x \"quoted\" | piped", "status": "passed", "cases": 10009, "undefined": 2, "failures": 0, "max_error": 1.5e-16, "tolerance": "NaN"}},
+    {{"row": 6, "layout": "vs", "scalar": "f64", "subject": "code", "name": "mul", "claim": "mul equals mul", "status": "failed", "cases": 9, "undefined": 0, "failures": 9, "max_error": 1e0, "tolerance": 1e-15, "counterexample": {{"inputs": [], "left": [1.0], "right": ["-inf"]}}}}
+  ] }}
+"#
+    )
 }

@@ -12,7 +12,7 @@ use std::cell::RefCell;
 use std::panic::{self, AssertUnwindSafe};
 use std::process::ExitCode;
 
-use quatspec_codegen::doc::{conventions, Audit};
+use quatspec_codegen::docs::{conventions, Audit};
 use quatspec_codegen::{generate_module, MathBackend, Provenance, Scalar, Selection};
 use quatspec_core::model::{EntryKind, Spec};
 use quatspec_core::Layout;

@@ -1,172 +1,16 @@
 //! `CONVENTIONS.md`: the conventions, the table of both layouts and each row's functions and
-//! claims, rendered from the spec (and, optionally, the audit's JSON report).
-//!
-//! The text depends only on the spec, the generator version and the audit report if one is
-//! given: no paths, no dates, no hash-map order. The committed file is the rendering without an
-//! audit report, so that anyone can reproduce it byte for byte.
+//! claims, rendered from the spec (and, optionally, the audit's report).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-use quatspec_core::eval::eval;
-use quatspec_core::expand::expand_entry;
 use quatspec_core::layout::{Layout, COMPONENTS};
-use quatspec_core::model::{EntryKind, Spec, Type};
-use quatspec_core::report::{Check, Report, Status};
+use quatspec_core::model::{EntryKind, Spec};
 
-use crate::latex;
+use super::markdown::{cell, eqs, m, per_layout};
+use super::{audit, evaluate, latex, Audit, AUDIT_COMMAND, DOC_COMMAND};
 use crate::{op_counts, sha256_hex, Scalar, VERSION};
 
-/// The command that regenerates the committed `CONVENTIONS.md`.
-pub const DOC_COMMAND: &str =
-    "cargo run -p quatspec-codegen --bin quatspec-gen -- doc --out CONVENTIONS.md";
-
-/// The command that writes the audit report `doc --audit` reads.
-pub const AUDIT_COMMAND: &str = "cargo run --release -p quatspec-verify -- --json FILE";
-
-// ---------------------------------------------------------------------------------------------
-// The audit report
-
-/// One check of the audit report.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AuditCheck {
-    pub row: u32,
-    pub layout: String,
-    pub scalar: String,
-    /// The entry the check is about.
-    pub name: String,
-    pub claim: String,
-    /// `proved`, `passed`, `failed` or `finding`.
-    pub status: String,
-    pub cases: u64,
-    pub undefined: u64,
-    pub max_error: String,
-    pub tolerance: String,
-    /// For a finding: where it is false and its first counterexample.
-    pub finding: Option<AuditFinding>,
-}
-
-/// A finding of the audit: a statement of the table that is false, with a counterexample.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AuditFinding {
-    pub row: u32,
-    pub layout: String,
-    pub claim: String,
-    pub false_on: String,
-    /// `(name, values)` of the inputs, then `left` and `right`.
-    pub counterexample: Vec<(String, String)>,
-    /// Where the statement holds, as the audit found by restricting the inputs (empty where
-    /// no restriction of its catalogue made it hold).
-    pub holds_when: String,
-}
-
-/// The audit's JSON report (`quatspec-verify --json FILE`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Audit {
-    pub spec_sha256: String,
-    pub checks: Vec<AuditCheck>,
-}
-
-impl Audit {
-    /// Reads the report ([`Report::from_json`]); an error names the line and column.
-    pub fn parse(text: &str) -> Result<Audit, String> {
-        let report = Report::from_json(text).map_err(|e| {
-            format!("{e} (rerun `{AUDIT_COMMAND}` for a report this version reads)")
-        })?;
-        Ok(Audit {
-            checks: report.checks.iter().map(AuditCheck::of).collect(),
-            spec_sha256: report.spec_sha256,
-        })
-    }
-
-    /// An error unless the report is of this spec.
-    pub fn check_spec(&self, spec: &Spec) -> Result<(), String> {
-        let hash = sha256_hex(spec.source.as_bytes());
-        if self.spec_sha256 == hash {
-            Ok(())
-        } else {
-            Err(format!(
-                "the audit report is of a spec with sha256 {}, but {} has sha256 {hash}: rerun `{AUDIT_COMMAND}`",
-                self.spec_sha256, spec.file
-            ))
-        }
-    }
-}
-
-impl AuditCheck {
-    /// A check of the report as the document shows it.
-    fn of(c: &Check) -> AuditCheck {
-        AuditCheck {
-            row: c.row,
-            layout: c.layout.name().into(),
-            scalar: c.scalar.name().into(),
-            name: c.name.clone(),
-            claim: c.claim.clone(),
-            status: c.status.name().into(),
-            cases: c.cases as u64,
-            undefined: c.undefined as u64,
-            max_error: number(c.max_error),
-            tolerance: number(c.tolerance),
-            finding: (c.status == Status::Finding).then(|| AuditFinding::of(c)),
-        }
-    }
-}
-
-impl AuditFinding {
-    /// A finding of the report as the document shows it.
-    fn of(c: &Check) -> AuditFinding {
-        let mut counterexample = Vec::new();
-        if let Some(x) = &c.counterexample {
-            counterexample.extend(x.inputs.iter().map(|i| (i.name.clone(), values(&i.values))));
-            counterexample.push(("left".into(), values(&x.lhs)));
-            counterexample.push(("right".into(), values(&x.rhs)));
-        }
-        AuditFinding {
-            row: c.row,
-            layout: c.layout.name().into(),
-            claim: c.claim.clone(),
-            false_on: format!("{} of {} cases", c.failures, c.cases),
-            counterexample,
-            holds_when: c.holds_when.clone().unwrap_or_default(),
-        }
-    }
-}
-
-/// A number of the report, short: `2.2e-16`, `0`, or `NaN`, `inf` and `-inf` as the report
-/// spells them.
-fn number(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else {
-        format!("{x:.1e}")
-    }
-}
-
-/// A list of values of a counterexample, as `[1, 0, 0, 0]`.
-fn values(v: &[f64]) -> String {
-    let parts: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
-    format!("[{}]", parts.join(", "))
-}
-
-// ---------------------------------------------------------------------------------------------
-// The document
-
-/// Inline math for GitHub: `` $`..`$ ``, whose content Markdown leaves as it is.
-fn m(tex: &str) -> String {
-    format!("$`{tex}`$")
-}
-
-/// Several equations, each its own inline math, so that a long cell can wrap between them.
-fn eqs(list: &[String]) -> String {
-    list.iter().map(|e| m(e)).collect::<Vec<_>>().join(", ")
-}
-
-/// Text for a Markdown table cell: `|` escaped.
-fn cell(s: &str) -> String {
-    s.replace('|', "\\|")
-}
-
-/// The title of each row, from the spec's `// Row N: title` comments.
 fn row_titles(spec: &Spec) -> BTreeMap<u32, String> {
     let mut out = BTreeMap::new();
     for line in spec.source.lines() {
@@ -187,71 +31,6 @@ fn rows(spec: &Spec) -> Vec<u32> {
     rows.sort_unstable();
     rows.dedup();
     rows
-}
-
-/// One rendering if both layouts agree, else both, labelled.
-fn per_layout(sv: &str, vs: &str, sep: &str) -> String {
-    if sv == vs {
-        sv.to_string()
-    } else {
-        format!("`sv`: {sv}{sep}`vs`: {vs}")
-    }
-}
-
-/// Evaluates entry `name` in `sv` storage on `inputs` (f64), if the spec has it.
-/// Only entries with the project's signature: a parameter takes as many values as its type has
-/// components, and the result is of type `ret`.
-fn run(spec: &Spec, name: &str, ret: Type, inputs: &[Vec<f64>]) -> Option<Vec<f64>> {
-    let i = spec.index_of(name)?;
-    let e = &spec.entries[i];
-    let fits = e.ret == ret
-        && e.params.len() == inputs.len()
-        && e.params
-            .iter()
-            .zip(inputs)
-            .all(|(p, x)| p.ty.components() == x.len() && p.ty != Type::Bool);
-    if !fits {
-        return None;
-    }
-    let x = expand_entry(spec, i, Layout::Sv);
-    Some(eval(&x.graph, &x.outputs, inputs))
-}
-
-/// A number for the text, rounded: `0`, `-1`, `0.707107`.
-fn short(x: f64) -> String {
-    if (x - x.round()).abs() < 1e-9 {
-        let r = x.round();
-        if r == 0.0 {
-            "0".into()
-        } else {
-            format!("{r}")
-        }
-    } else {
-        format!("{x:.6}")
-    }
-}
-
-fn column(xs: &[f64]) -> String {
-    let parts: Vec<String> = xs.iter().map(|x| short(*x)).collect();
-    format!(
-        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
-        parts.join(" \\\\ ")
-    )
-}
-
-/// A quaternion of the text as `i`, `-k`, `1`, .. when it is a signed unit.
-fn basis_name(q: &[f64]) -> String {
-    let names = ["1", "i", "j", "k"];
-    for (c, n) in names.iter().enumerate() {
-        let rest_zero = (0..4).all(|d| d == c || q[d].abs() < 1e-12);
-        if rest_zero && (q[c] - 1.0).abs() < 1e-12 {
-            return n.to_string();
-        }
-        if rest_zero && (q[c] + 1.0).abs() < 1e-12 {
-            return format!("-{n}");
-        }
-    }
-    column(q)
 }
 
 struct Doc<'a> {
@@ -366,30 +145,7 @@ impl Doc<'_> {
         if let Some(i) = spec.index_of("mul") {
             let def = latex::definition(spec, i, Layout::Sv);
             let _ = write!(item, " In the spec (`sv` order): {}.", eqs(&def));
-            let unit = |c: usize| {
-                let mut q = vec![0.0; 4];
-                q[c] = 1.0;
-                q
-            };
-            let pairs = [(1, 2), (2, 3), (3, 1), (2, 1), (1, 1)];
-            let mut products = Vec::new();
-            for (a, b) in pairs {
-                if let Some(p) = run(spec, "mul", Type::Quat, &[unit(a), unit(b)]) {
-                    products.push(format!(
-                        "{} \\otimes {} = {}",
-                        COMPONENTS_BASIS[a],
-                        COMPONENTS_BASIS[b],
-                        basis_name(&p)
-                    ));
-                }
-            }
-            if !products.is_empty() {
-                let _ = write!(
-                    item,
-                    " Evaluated from the spec's `mul` on the basis: {}.",
-                    eqs(&products)
-                );
-            }
+            item.extend(evaluate::basis_products(spec));
         }
         self.line(&item);
         // Active rotation.
@@ -399,22 +155,7 @@ impl Doc<'_> {
              `q = (cos(θ/2), ẑ sin(θ/2))` turns by `θ` about the unit axis `ẑ`, counterclockwise \
              seen from the tip of `ẑ` (right-hand rule).",
         );
-        let half = std::f64::consts::FRAC_PI_4;
-        let quarter = vec![half.cos(), 0.0, 0.0, half.sin()];
-        if let Some(p) = run(
-            spec,
-            "rotate",
-            Type::Vec3,
-            &[quarter.clone(), vec![1.0, 0.0, 0.0]],
-        ) {
-            let _ = write!(
-                item,
-                " Evaluated from the spec: a quarter turn about `z`, {} (`sv` order), maps {} to {}.",
-                m(&format!("q = {}", column(&quarter))),
-                m(&column(&[1.0, 0.0, 0.0])),
-                m(&column(&p))
-            );
-        }
+        item.extend(evaluate::quarter_turn_rotation(spec));
         self.line(&item);
         // The frame of ω.
         let mut item = String::from(
@@ -441,30 +182,7 @@ impl Doc<'_> {
              with rows and columns in the module's layout order, acting on the quaternion stored \
              as a column: `mul(a, b) = left_matrix(a) b = right_matrix(b) a`.",
         );
-        if let Some(r) = run(
-            spec,
-            "to_rotation_matrix",
-            Type::Mat3,
-            std::slice::from_ref(&quarter),
-        ) {
-            let rows: Vec<String> = r
-                .chunks(3)
-                .map(|row| {
-                    row.iter()
-                        .map(|x| short(*x))
-                        .collect::<Vec<_>>()
-                        .join(" & ")
-                })
-                .collect();
-            let _ = write!(
-                item,
-                " Evaluated from the spec: the quarter turn about `z` above has {}.",
-                m(&format!(
-                    "\\mathbf{{R}}(q) = \\begin{{bmatrix}} {} \\end{{bmatrix}}",
-                    rows.join(" \\\\ ")
-                ))
-            );
-        }
+        item.extend(evaluate::quarter_turn_matrix(spec));
         self.line(&item);
         // Sign choices.
         for (n, name, summary) in [
@@ -685,7 +403,9 @@ impl Doc<'_> {
             self.functions(row);
             self.claims(row);
             if let Some(a) = self.audit {
-                self.audit_row(a, row);
+                for l in audit::row_lines(a, row) {
+                    self.line(&l);
+                }
             }
         }
     }
@@ -857,92 +577,6 @@ impl Doc<'_> {
             || e.claims.iter().any(|c| walk(spec, &c.expr, &mut seen))
     }
 
-    fn audit_row(&mut self, a: &Audit, row: u32) {
-        // Checks grouped by (entry, claim), in the report's order.
-        let mut groups: Vec<((String, String), Vec<&AuditCheck>)> = Vec::new();
-        for c in a.checks.iter().filter(|c| c.row == row) {
-            let key = (c.name.clone(), c.claim.clone());
-            match groups.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, v)) => v.push(c),
-                None => groups.push((key, vec![c])),
-            }
-        }
-        if groups.is_empty() {
-            self.line("The audit report has no checks for this row.");
-            self.blank();
-            return;
-        }
-        self.line("The audit:");
-        self.blank();
-        self.line("| check | `sv` | `vs` |");
-        self.line("|---|---|---|");
-        let mut findings = Vec::new();
-        for ((_, claim), checks) in &groups {
-            let status = |layout: &str| -> String {
-                let parts: Vec<String> = checks
-                    .iter()
-                    .filter(|c| c.layout == layout)
-                    .map(|c| status_text(c))
-                    .collect();
-                if parts.is_empty() {
-                    "—".into()
-                } else {
-                    parts.join("; ")
-                }
-            };
-            self.line(&format!(
-                "| `{}` | {} | {} |",
-                cell(claim),
-                cell(&status("sv")),
-                cell(&status("vs"))
-            ));
-            for c in checks {
-                if let Some(f) = &c.finding {
-                    findings.push((c.scalar.clone(), f.clone()));
-                }
-            }
-        }
-        self.blank();
-        if !findings.is_empty() {
-            self.line("Findings (statements of the table that are false), each with its first counterexample:");
-            self.blank();
-            for (scalar, f) in findings {
-                let inputs: Vec<String> = f
-                    .counterexample
-                    .iter()
-                    .filter(|(k, _)| k != "left" && k != "right")
-                    .map(|(k, v)| format!("`{k} = {v}`"))
-                    .collect();
-                let side = |name: &str| {
-                    f.counterexample
-                        .iter()
-                        .find(|(k, _)| k == name)
-                        .map(|(_, v)| v.clone())
-                        .unwrap_or_default()
-                };
-                let on = if scalar == "exact" || f.false_on.is_empty() {
-                    String::new()
-                } else {
-                    format!(", false on {}", f.false_on)
-                };
-                let holds = if f.holds_when.is_empty() {
-                    String::new()
-                } else {
-                    format!(" It holds where {}.", f.holds_when)
-                };
-                self.line(&format!(
-                    "- `{}` (`{}`, {scalar}{on}): at {}, the left side is `{}` and the right side `{}`.{holds}",
-                    f.claim,
-                    f.layout,
-                    inputs.join(", "),
-                    side("left"),
-                    side("right")
-                ));
-            }
-            self.blank();
-        }
-    }
-
     fn helpers(&mut self) {
         let spec = self.spec;
         let helpers: Vec<usize> = spec
@@ -982,182 +616,5 @@ impl Doc<'_> {
             ));
         }
         self.blank();
-    }
-}
-
-/// The names of the basis quaternions, by component.
-const COMPONENTS_BASIS: [&str; 4] = ["1", "i", "j", "k"];
-
-fn status_text(c: &AuditCheck) -> String {
-    let mut s = match c.status.as_str() {
-        "finding" => "**finding**".to_string(),
-        "failed" => "**FAILED**".to_string(),
-        other => other.to_string(),
-    };
-    if c.scalar == "exact" {
-        s.push_str(" (exact)");
-    } else {
-        let mut detail = vec![c.scalar.clone()];
-        if let Some(f) = &c.finding {
-            if !f.false_on.is_empty() {
-                detail.push(format!("false on {}", f.false_on));
-            }
-        } else {
-            detail.push(format!("{} cases", c.cases));
-        }
-        if c.undefined > 0 {
-            detail.push(format!("{} undefined", c.undefined));
-        }
-        if !c.max_error.is_empty() && c.finding.is_none() {
-            detail.push(format!("max error {}", c.max_error));
-        }
-        if !c.tolerance.is_empty() && c.finding.is_none() {
-            detail.push(format!("tolerance {}", c.tolerance));
-        }
-        let _ = write!(s, " ({})", detail.join(", "));
-    }
-    s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const REPORT: &str = r#"{ "spec_sha256": "abc",
-  "checks": [
-    {"row": 5, "layout": "sv", "scalar": "exact", "name": "cross_as_written", "claim": "cross_as_written equals (0, cross(a.v, b.v))", "status": "finding", "cases": 1, "undefined": 0, "failures": 1, "max_error": 0.0, "tolerance": 0.0, "counterexample": {"inputs": [{"name": "a", "type": "Quat", "values": [1.0, 0.0, 0.0, 0.0]}], "left": ["NaN"], "right": [1.0]}, "holds_when": "a and b pure (s = 0)"},
-    {"row": 5, "layout": "sv", "scalar": "f64", "name": "cross", "claim": "x \"quoted\" \u00e9", "status": "passed", "cases": 10009, "undefined": 2, "failures": 0, "max_error": 1.5e-16, "tolerance": "NaN"},
-    {"row": 6, "layout": "vs", "scalar": "f64", "name": "mul", "claim": "mul equals mul", "status": "failed", "cases": 9, "undefined": 0, "failures": 9, "max_error": 1e0, "tolerance": 1e-15, "counterexample": {"inputs": [], "left": [1.0], "right": ["-inf"]}}
-  ] }
-"#;
-
-    #[test]
-    fn reads_the_audit_report() {
-        let a = Audit::parse(REPORT).expect("report");
-        assert_eq!(a.spec_sha256, "abc");
-        assert_eq!(a.checks.len(), 3);
-        assert_eq!(a.checks[0].status, "finding");
-        let f = a.checks[0].finding.as_ref().expect("finding");
-        assert_eq!(
-            f.counterexample,
-            [
-                ("a".to_string(), "[1, 0, 0, 0]".to_string()),
-                ("left".to_string(), "[NaN]".to_string()),
-                ("right".to_string(), "[1]".to_string())
-            ]
-        );
-        assert_eq!(f.holds_when, "a and b pure (s = 0)");
-        assert_eq!(f.false_on, "1 of 1 cases");
-        assert_eq!(a.checks[1].claim, "x \"quoted\" é");
-        assert_eq!(a.checks[1].undefined, 2);
-        assert_eq!(a.checks[1].max_error, "1.5e-16");
-        assert_eq!(a.checks[1].tolerance, "NaN");
-        // A failed check is a failure of the project's code, not a finding, counterexample or
-        // not.
-        assert_eq!(a.checks[2].status, "failed");
-        assert!(a.checks[2].finding.is_none());
-    }
-
-    #[test]
-    fn rejects_broken_reports_with_a_position() {
-        let e = Audit::parse("{ \"spec_sha256\": \"a\", \"checks\": [ { \"row\": 1 ").unwrap_err();
-        assert!(e.contains("line 1"), "{e}");
-        let e = Audit::parse("{ \"spec_sha256\": \"a\" }").unwrap_err();
-        assert!(e.contains("missing field `checks`"), "{e}");
-        let e =
-            Audit::parse("{ \"spec_sha256\": \"a\", \"checks\": [ { \"row\": 1 } ] }").unwrap_err();
-        assert!(e.contains("missing field `layout` at line 1"), "{e}");
-        assert!(e.contains("rerun"), "{e}");
-    }
-
-    #[test]
-    fn the_report_must_be_of_this_spec() {
-        let spec = quatspec_core::project_spec().expect("spec");
-        let a = Audit::parse(REPORT).expect("report");
-        let e = a.check_spec(&spec).unwrap_err();
-        assert!(e.contains("rerun"), "{e}");
-    }
-
-    /// Cells of Markdown tables: the number of cells of every table line is its header's.
-    fn check_tables(doc: &str) {
-        let mut width = None;
-        for (n, line) in doc.lines().enumerate() {
-            if !line.starts_with('|') {
-                width = None;
-                continue;
-            }
-            let mut cells = 0;
-            let mut prev = ' ';
-            for c in line.chars() {
-                if c == '|' && prev != '\\' {
-                    cells += 1;
-                }
-                prev = c;
-            }
-            match width {
-                None => width = Some(cells),
-                Some(w) => assert_eq!(w, cells, "line {}: {line}", n + 1),
-            }
-        }
-    }
-
-    #[test]
-    fn renders_both_tables_with_every_row_and_entry() {
-        let spec = quatspec_core::project_spec().expect("spec");
-        let doc = conventions(&spec, None);
-        check_tables(&doc);
-        for layout in Layout::ALL {
-            let head = format!("layout `{}`\n", layout.name());
-            let start = doc.find(&head).expect("table section");
-            let table = &doc[start..];
-            for row in 1..=14 {
-                assert!(table.contains(&format!("\n| {row} | ")), "row {row}");
-            }
-        }
-        for e in &spec.entries {
-            match e.kind {
-                EntryKind::Public => assert!(doc.contains(&format!("`{}`: $`", e.name))),
-                EntryKind::Literal => assert!(doc.contains(&format!("`table::{}`", e.name))),
-                _ => {}
-            }
-            if let Some(c) = &e.checked {
-                assert!(doc.contains(&format!("| `{}` | checked", c.name)));
-            }
-        }
-        // Deterministic.
-        assert_eq!(doc, conventions(&spec, None));
-        // Every math span is closed and holds no backtick or pipe.
-        for piece in doc.split("$`").skip(1) {
-            let end = piece.find("`$").expect("closed math");
-            let tex = &piece[..end];
-            assert!(!tex.contains('|'), "{tex}");
-        }
-    }
-
-    #[test]
-    fn the_conventions_are_evaluated_from_the_spec() {
-        let spec = quatspec_core::project_spec().expect("spec");
-        let doc = conventions(&spec, None);
-        assert!(doc.contains("i \\otimes j = k"), "Hamilton: i j = k");
-        assert!(doc.contains("j \\otimes i = -k"));
-        assert!(doc.contains("i \\otimes i = -1"));
-        // A quarter turn about z maps x to y.
-        assert!(doc.contains("to $`\\begin{pmatrix} 0 \\\\ 1 \\\\ 0 \\end{pmatrix}`$"));
-    }
-
-    #[test]
-    fn renders_the_audit_per_row() {
-        let spec = quatspec_core::project_spec().expect("spec");
-        let mut a = Audit::parse(REPORT).expect("report");
-        a.spec_sha256 = sha256_hex(spec.source.as_bytes());
-        a.check_spec(&spec).expect("same spec");
-        let doc = conventions(&spec, Some(&a));
-        check_tables(&doc);
-        assert!(doc.contains("**finding** (exact)"));
-        assert!(doc.contains("passed (f64, 10009 cases, 2 undefined, max error 1.5e-16"));
-        assert!(doc.contains("**FAILED** (f64"));
-        assert!(doc.contains("`a = [1, 0, 0, 0]`"));
-        assert!(doc.contains("\\\"quoted\\\"") || doc.contains("x \"quoted\""));
-        assert_ne!(doc, conventions(&spec, None));
     }
 }

@@ -1,0 +1,26 @@
+//! The documents, rendered from the model: `CONVENTIONS.md` and its LaTeX, with the audit's
+//! report where one is given.
+//!
+//! The text depends only on the spec, the generator version and the audit report if one is
+//! given: no paths, no dates, no hash-map order. The committed `CONVENTIONS.md` is the
+//! rendering without an audit report, so that anyone can reproduce it byte for byte.
+//!
+//! - [`conventions`] renders `CONVENTIONS.md` (`conventions.rs`), with the numeric examples of
+//!   `evaluate.rs`, the LaTeX of [`latex`] and, given a report, each row's audit (`audit.rs`);
+//! - `markdown.rs` holds the Markdown pieces they share.
+
+mod audit;
+mod conventions;
+mod evaluate;
+pub mod latex;
+mod markdown;
+
+pub use audit::{Audit, AuditCheck, AuditFinding};
+pub use conventions::conventions;
+
+/// The command that regenerates the committed `CONVENTIONS.md`.
+pub const DOC_COMMAND: &str =
+    "cargo run -p quatspec-codegen --bin quatspec-gen -- doc --out CONVENTIONS.md";
+
+/// The command that writes the audit report `doc --audit` reads.
+pub const AUDIT_COMMAND: &str = "cargo run --release -p quatspec-verify -- --json FILE";
