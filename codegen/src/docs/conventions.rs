@@ -1,7 +1,6 @@
 //! `CONVENTIONS.md`: the conventions, the table of both layouts and each row's functions and
 //! claims, rendered from the spec (and, optionally, the audit's report).
 
-use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use quatspec_core::layout::{Layout, COMPONENTS};
@@ -11,21 +10,7 @@ use super::markdown::{cell, eqs, m, per_layout};
 use super::{audit, evaluate, latex, Audit, AUDIT_COMMAND, DOC_COMMAND};
 use crate::{op_counts, sha256_hex, Scalar, VERSION};
 
-fn row_titles(spec: &Spec) -> BTreeMap<u32, String> {
-    let mut out = BTreeMap::new();
-    for line in spec.source.lines() {
-        let Some(rest) = line.trim().strip_prefix("// Row ") else {
-            continue;
-        };
-        if let Some((n, title)) = rest.split_once(':') {
-            if let Ok(n) = n.trim().parse::<u32>() {
-                out.entry(n).or_insert_with(|| title.trim().to_string());
-            }
-        }
-    }
-    out
-}
-
+/// The rows that entries of the spec name, in order.
 fn rows(spec: &Spec) -> Vec<u32> {
     let mut rows: Vec<u32> = spec.entries.iter().filter_map(|e| e.row).collect();
     rows.sort_unstable();
@@ -36,7 +21,6 @@ fn rows(spec: &Spec) -> Vec<u32> {
 struct Doc<'a> {
     spec: &'a Spec,
     audit: Option<&'a Audit>,
-    titles: BTreeMap<u32, String>,
     out: String,
 }
 
@@ -52,7 +36,6 @@ fn conventions_here(spec: &Spec, audit: Option<&Audit>) -> String {
     let mut d = Doc {
         spec,
         audit,
-        titles: row_titles(spec),
         out: String::new(),
     };
     d.header();
@@ -77,11 +60,14 @@ impl Doc<'_> {
         self.out.push('\n');
     }
 
+    /// The title of row `row`, as the model has it ([`quatspec_core::table`]).
     fn title(&self, row: u32) -> String {
-        self.titles
-            .get(&row)
-            .cloned()
-            .unwrap_or_else(|| format!("Row {row}"))
+        self.spec
+            .entries
+            .iter()
+            .find(|e| e.row == Some(row))
+            .and_then(|e| e.row_title)
+            .map_or_else(|| format!("Row {row}"), str::to_string)
     }
 
     fn header(&mut self) {
@@ -477,12 +463,11 @@ impl Doc<'_> {
             } else {
                 format!(" (unit `{}`)", unit.join("`, `"))
             };
-            let of_table = self.depends_on_literal(i);
-            for (a, b) in sv.iter().zip(&vs) {
+            for ((a, b), claim) in sv.iter().zip(&vs).zip(&e.claims) {
                 items.push(format!(
                     "- `{}`{unit}{}:{about} {}",
                     e.name,
-                    if of_table {
+                    if claim.of_table {
                         ", a statement of the table"
                     } else {
                         ""
@@ -507,74 +492,6 @@ impl Doc<'_> {
             self.line(&it);
         }
         self.blank();
-    }
-
-    /// Whether entry `idx` calls a literal entry, directly or through others.
-    fn depends_on_literal(&self, idx: usize) -> bool {
-        fn walk(spec: &Spec, x: &quatspec_core::model::TExpr, seen: &mut Vec<bool>) -> bool {
-            use quatspec_core::model::TKind::*;
-            let mut any = false;
-            let mut visit = |y: &quatspec_core::model::TExpr, seen: &mut Vec<bool>| {
-                any |= walk(spec, y, seen);
-            };
-            match &x.kind {
-                Num(_) | Local(_) => {}
-                Neg(a) | Not(a) | Field(a, _) => visit(a, seen),
-                Add(a, b)
-                | Sub(a, b)
-                | Div(a, b)
-                | Product(a, b)
-                | Cmp(_, a, b)
-                | And(a, b)
-                | Or(a, b)
-                | MakeQuat(a, b)
-                | Let(_, a, b) => {
-                    visit(a, seen);
-                    visit(b, seen);
-                }
-                ScalarMat { s, m, .. } => {
-                    visit(s, seen);
-                    visit(m, seen);
-                }
-                Scale { s, x, .. } => {
-                    visit(s, seen);
-                    visit(x, seen);
-                }
-                Builtin(_, xs) | MakeVec(xs) | MakeMat3(xs) => {
-                    for y in xs {
-                        visit(y, seen);
-                    }
-                }
-                MakeMat4(a, b, c, d) => {
-                    for y in [a, b, c, d] {
-                        visit(y, seen);
-                    }
-                }
-                If(a, b, c) => {
-                    for y in [a, b, c] {
-                        visit(y, seen);
-                    }
-                }
-                Call(j, xs) => {
-                    for y in xs {
-                        visit(y, seen);
-                    }
-                    if spec.entries[*j].kind == EntryKind::Literal {
-                        any = true;
-                    } else if !seen[*j] {
-                        seen[*j] = true;
-                        any |= walk(spec, &spec.entries[*j].body, seen);
-                    }
-                }
-            }
-            any
-        }
-        let spec = self.spec;
-        let e = &spec.entries[idx];
-        let mut seen = vec![false; spec.entries.len()];
-        e.kind == EntryKind::Literal
-            || walk(spec, &e.body, &mut seen)
-            || e.claims.iter().any(|c| walk(spec, &c.expr, &mut seen))
     }
 
     fn helpers(&mut self) {
