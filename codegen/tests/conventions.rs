@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use quatspec_codegen::docs::{conventions, Audit, DOC_COMMAND};
+use quatspec_codegen::docs::{conventions, read_audit, DOC_COMMAND};
 use quatspec_codegen::sha256_hex;
 use quatspec_core::layout::Layout;
 use quatspec_core::EntryKind;
@@ -316,8 +316,8 @@ fn the_conventions_are_evaluated_from_the_spec() {
 #[test]
 fn renders_the_audit_per_row() {
     let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
-    let a = Audit::parse(&report_of(&sha256_hex(spec.source.as_bytes()))).expect("report");
-    a.check_spec(&spec).expect("same spec");
+    let a = read_audit(&report_of(&sha256_hex(spec.source.as_bytes())), &spec)
+        .unwrap_or_else(|e| panic!("{e}"));
     let doc = conventions(&spec, Some(&a));
     check_tables(&doc);
     assert!(doc.contains("**finding** (exact)"));

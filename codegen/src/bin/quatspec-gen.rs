@@ -12,7 +12,7 @@ use std::cell::RefCell;
 use std::panic::{self, AssertUnwindSafe};
 use std::process::ExitCode;
 
-use quatspec_codegen::docs::{conventions, Audit};
+use quatspec_codegen::docs::{conventions, read_audit};
 use quatspec_codegen::{generate_module, MathBackend, Provenance, Scalar, Selection};
 use quatspec_core::model::{EntryKind, Spec};
 use quatspec_core::Layout;
@@ -291,10 +291,7 @@ fn doc(opts: &Options) -> Result<(), Failure> {
             let bytes = read(path)?;
             let text = String::from_utf8(bytes)
                 .map_err(|_| failure(format!("{path}: the audit report is not UTF-8")))?;
-            let a = Audit::parse(&text).map_err(|e| failure(format!("{path}: {e}")))?;
-            a.check_spec(&spec)
-                .map_err(|e| failure(format!("{path}: {e}")))?;
-            Some(a)
+            Some(read_audit(&text, &spec).map_err(|e| failure(format!("{path}: {e}")))?)
         }
         None => None,
     };

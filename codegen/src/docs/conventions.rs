@@ -5,9 +5,10 @@ use std::fmt::Write;
 
 use quatspec_core::layout::{Layout, COMPONENTS};
 use quatspec_core::model::{EntryKind, Spec};
+use quatspec_core::report::{Report, Status};
 
 use super::markdown::{cell, eqs, m, per_layout};
-use super::{audit, evaluate, latex, Audit, AUDIT_COMMAND, DOC_COMMAND};
+use super::{audit, evaluate, latex, AUDIT_COMMAND, DOC_COMMAND};
 use crate::{op_counts, sha256_hex, Scalar, VERSION};
 
 /// The rows that entries of the spec name, in order.
@@ -20,7 +21,7 @@ fn rows(spec: &Spec) -> Vec<u32> {
 
 struct Doc<'a> {
     spec: &'a Spec,
-    audit: Option<&'a Audit>,
+    audit: Option<&'a Report>,
     out: String,
 }
 
@@ -28,11 +29,11 @@ struct Doc<'a> {
 /// the generation of each function for its operation count recurse once per level of an
 /// expression, so they run on a thread with room for it ([`quatspec_core::stack`]): on the
 /// main thread's 8 MiB, a sum of 990 terms (within the spec's limits) overflowed it.
-pub fn conventions(spec: &Spec, audit: Option<&Audit>) -> String {
+pub fn conventions(spec: &Spec, audit: Option<&Report>) -> String {
     quatspec_core::stack::on_big_stack(|| conventions_here(spec, audit))
 }
 
-fn conventions_here(spec: &Spec, audit: Option<&Audit>) -> String {
+fn conventions_here(spec: &Spec, audit: Option<&Report>) -> String {
     let mut d = Doc {
         spec,
         audit,
@@ -104,17 +105,17 @@ impl Doc<'_> {
                 self.line("```");
             }
             Some(a) => {
-                let count = |st: &str| a.checks.iter().filter(|c| c.status == st).count();
+                let count = |status| audit::count(a, status);
                 self.line(&format!(
                     "This rendering includes the audit report of the same spec (sha256 `{}`): {} \
                      checks, {} proved, {} passed, {} findings of the table, {} failed. The \
                      committed `CONVENTIONS.md` is rendered without it (`{DOC_COMMAND}`).",
                     a.spec_sha256,
                     a.checks.len(),
-                    count("proved"),
-                    count("passed"),
-                    count("finding"),
-                    count("failed"),
+                    count(Status::Proved),
+                    count(Status::Passed),
+                    count(Status::Finding),
+                    count(Status::Failed),
                 ));
             }
         }

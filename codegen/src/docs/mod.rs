@@ -15,7 +15,7 @@ mod evaluate;
 pub mod latex;
 mod markdown;
 
-pub use audit::{Audit, AuditCheck, AuditFinding};
+pub use audit::read_audit;
 pub use conventions::conventions;
 
 /// The command that regenerates the committed `CONVENTIONS.md`.
