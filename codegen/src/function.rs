@@ -1,5 +1,6 @@
-//! Function assembly: a generated function's signature, rustdoc lines and body (with its SSE2
-//! form, if it has one), and its checked `try_` variant.
+//! Function assembly: a generated function's signature, attributes and body (with its SSE2
+//! form, if it has one), and its checked `try_` variant; the rustdoc lines come from
+//! [`crate::docs`].
 
 use quote::quote;
 
@@ -8,7 +9,7 @@ use quatspec_core::layout::Layout;
 use quatspec_core::model::{Entry, Spec, Type};
 
 use crate::render::{self, negated_comparison_allow, rust_type};
-use crate::{ast, lanes, plan, Function, OpCount, Scalar};
+use crate::{ast, docs, lanes, plan, Function, OpCount, Scalar};
 
 /// `#[doc = " line"]` for each line (`///` comments).
 fn doc_attrs(lines: &[String]) -> Vec<syn::Attribute> {
@@ -22,56 +23,6 @@ fn doc_attrs(lines: &[String]) -> Vec<syn::Attribute> {
             }
         })
         .collect()
-}
-
-fn layout_doc(layout: Layout) -> String {
-    format!(
-        "Layout `{}`: a quaternion is stored `{}` (index map {:?} into `(s, x, y, z)`); 4x4 \
-         matrices are row-major with rows and columns in that order; 3x3 matrices are row-major \
-         and act on column vectors.",
-        layout.name(),
-        layout.describe(),
-        layout.index_map()
-    )
-}
-
-fn entry_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String> {
-    let mut lines = Vec::new();
-    let row = e
-        .row
-        .map(|r| format!("Table row {r}"))
-        .unwrap_or_else(|| "Helper".into());
-    let mut doc = e.doc.iter();
-    match doc.next() {
-        Some(first) => lines.push(format!("{row}: {first}")),
-        None => lines.push(format!("{row}.")),
-    }
-    lines.extend(doc.cloned());
-    lines.push(String::new());
-    if !e.unit.is_empty() {
-        let names: Vec<String> = e
-            .unit
-            .iter()
-            .map(|&i| format!("`{}`", e.params[i].name))
-            .collect();
-        lines.push(format!("Assumes unit {}.", names.join(", ")));
-        lines.push(String::new());
-    }
-    lines.push(format!(
-        "Spec formula (`{}`, entry `{}`, line {}):",
-        spec.file, e.name, e.pos.line
-    ));
-    lines.push(String::new());
-    lines.push("```text".into());
-    lines.extend(e.formula.lines().map(|l| l.to_string()));
-    lines.push("```".into());
-    lines.push(String::new());
-    lines.push(layout_doc(layout));
-    lines.push(String::new());
-    lines.push(format!(
-        "Operations after CSE: {ops} (at a branch, the costlier arm, except for an `unlikely` one, which runs out of line; constants excluded)."
-    ));
-    lines
 }
 
 /// Generates one function from entry `idx` (with its checked variant, if it has one). With
@@ -133,7 +84,7 @@ pub(crate) fn function_from(
         .flatten();
     let ops = body.ops();
     let (stmts, result) = render::scalar::result(&body, e.ret, scalar);
-    let mut doc = entry_doc(spec, e, layout, ops);
+    let mut doc = docs::function_doc(spec, e, layout, ops);
     let scalar_body = ast::block(stmts, result);
     let fn_body = match lane_form {
         None => scalar_body.stmts,
@@ -165,18 +116,7 @@ pub(crate) fn function_from(
     if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
         let guard = plan::plan(&g.graph, &g.outputs, &e.params, layout, scalar);
         let ops = guard.ops();
-        let doc = vec![
-            format!("Table row {}: `{}`, checked.", e.row.unwrap_or(0), e.name),
-            String::new(),
-            format!("`None` unless the guard holds: `{}`.", c.text),
-            String::new(),
-            layout_doc(layout),
-            String::new(),
-            format!(
-                "Operations of the guard after CSE: {ops}; then those of `{}`.",
-                e.name
-            ),
-        ];
+        let doc = docs::checked_doc(e, c, layout, ops);
         // The guard reads only some parameters; the call reads them all.
         let (stmts, cond) = render::scalar::condition(&guard, scalar);
         // if guard { Some(name(args..)) } else { None }

@@ -1,5 +1,5 @@
-//! The documents, rendered from the model: `CONVENTIONS.md` and its LaTeX, with the audit's
-//! report where one is given.
+//! The documents, rendered from the model: `CONVENTIONS.md` (with its LaTeX, and the audit's
+//! report where one is given) and the rustdoc of each generated function.
 //!
 //! The text depends only on the spec, the generator version and the audit report if one is
 //! given: no paths, no dates, no hash-map order. The committed `CONVENTIONS.md` is the
@@ -7,6 +7,7 @@
 //!
 //! - [`conventions`] renders `CONVENTIONS.md` (`conventions.rs`), with the numeric examples of
 //!   `evaluate.rs`, the LaTeX of [`latex`] and, given a report, each row's audit (`audit.rs`);
+//! - `rustdoc.rs` writes the rustdoc of each generated function;
 //! - `markdown.rs` holds the Markdown pieces they share.
 
 mod audit;
@@ -14,9 +15,11 @@ mod conventions;
 mod evaluate;
 pub mod latex;
 mod markdown;
+mod rustdoc;
 
 pub use audit::read_audit;
 pub use conventions::conventions;
+pub(crate) use rustdoc::{checked_doc, function_doc};
 
 /// The command that regenerates the committed `CONVENTIONS.md`.
 pub const DOC_COMMAND: &str =
