@@ -15,9 +15,9 @@
 // polynomial, the product and π - r a few 2^-53 each): in f32 ulps under 2^-31 * 2^24 = 2^-7,
 // so at most 0.5 + 2^-7 ulp, against glibc 2.36's 0.89.
 
-/// The arc cosine, for every input (NaN outside [-1, 1] and for NaN): with a = |x|,
+/// The arc cosine, for every input (NaN outside `[-1, 1]` and for NaN): with a = |x|,
 /// acos a = √(1 - a) P(a), P the degree-9 polynomial interpolating g(a) = acos(a)/√(1 - a) at
-/// the Chebyshev nodes of [0, 1] (`codegen/tools/fit_acos.py`), evaluated in Estrin's scheme
+/// the Chebyshev nodes of `[0, 1]` (`codegen/tools/fit_acos.py`), evaluated in Estrin's scheme
 /// (depth four, beside the square root); acos x = π - acos a for x < 0. For a > 1, 1 - a is
 /// negative and the square root NaN.
 #[inline(always)]

@@ -162,13 +162,17 @@ fn every_layout_and_scalar_compiles_alone() {
             }
             assert!(!src.contains("mod table"));
             assert!(!src.contains("libm"));
-            assert_eq!(
-                src.matches("/// Operations after CSE: ").count(),
-                spec.entries
-                    .iter()
-                    .filter(|e| e.kind == quatspec_core::EntryKind::Public)
-                    .count()
-            );
+            // One line of operations for each function, and one for each checked variant's
+            // guard.
+            let public = spec
+                .entries
+                .iter()
+                .filter(|e| e.kind == quatspec_core::EntryKind::Public);
+            let ops = src.lines().filter(|l| l.starts_with("/// Operations: "));
+            let (guards, functions): (Vec<&str>, Vec<&str>) =
+                ops.partition(|l| l.contains(" for the guard, then those of `"));
+            assert_eq!(functions.len(), public.clone().count());
+            assert_eq!(guards.len(), public.filter(|e| e.checked.is_some()).count());
             compile(&dir, &file, "lib");
         }
     }
@@ -1527,13 +1531,8 @@ pub fn guard_probe(a: Scalar) -> Scalar {
         compile(&dir, "probe.rs", "lib");
     }
     for (scalar, taken, other, ops) in [
-        ("f32", "a * 3.0", "5.0", "Operations after CSE: 1 (1 mul)"),
-        (
-            "f64",
-            "a * a * 5.0",
-            "3.0",
-            "Operations after CSE: 2 (2 mul)",
-        ),
+        ("f32", "a * 3.0", "5.0", "Operations: 1 (1 mul)."),
+        ("f64", "a * a * 5.0", "3.0", "Operations: 2 (2 mul)."),
     ] {
         let src = emit_probes(&dir, scalar, &spec, "type_choice_probe");
         let body = function_body(&src, "type_choice_probe");

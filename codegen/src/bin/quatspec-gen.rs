@@ -12,7 +12,7 @@ use std::cell::RefCell;
 use std::panic::{self, AssertUnwindSafe};
 use std::process::ExitCode;
 
-use quatspec_codegen::docs::{conventions, read_audit};
+use quatspec_codegen::docs::{conventions, legend, read_audit};
 use quatspec_codegen::{generate_module, MathBackend, Provenance, Scalar, Selection};
 use quatspec_core::model::{EntryKind, Spec};
 use quatspec_core::Layout;
@@ -381,10 +381,15 @@ fn emit(opts: &Options, args: &[String]) -> Result<(), Failure> {
             &provenance,
         )
     })?;
-    // The header names the command; say where it comes from.
+    // The header names the command; say where it comes from. The file's own doc says once what
+    // each function's rustdoc states.
+    let legend: String = legend()
+        .iter()
+        .map(|l| format!("//!{}{l}\n", if l.is_empty() { "" } else { " " }))
+        .collect();
     let text = match module.text.split_once("\n\n") {
         Some((header, body)) => format!(
-            "{header}\n// (quatspec-gen is `cargo run -p quatspec-codegen --bin quatspec-gen --` in the quatspec repository)\n\n{body}"
+            "{header}\n// (quatspec-gen is `cargo run -p quatspec-codegen --bin quatspec-gen --` in the quatspec repository)\n{legend}\n{body}"
         ),
         None => module.text,
     };

@@ -23,3 +23,134 @@ pub(super) fn per_layout(sv: &str, vs: &str, sep: &str) -> String {
         format!("`sv`: {sv}{sep}`vs`: {vs}")
     }
 }
+
+/// Doc text for rustdoc: the characters Markdown would read as syntax (`[` `]` as a link,
+/// which rustdoc warns of, `*` `_` opening emphasis, `<` opening an HTML tag, `\` escaping)
+/// escaped with `\`, except in code spans and fenced code blocks, which Markdown leaves as
+/// they are. A code span may run over lines; a run of backticks with no run of the same length
+/// after it is text.
+pub(crate) fn escape_doc(lines: &[String]) -> Vec<String> {
+    let mut out = Vec::new();
+    // The lines of the paragraph so far: code spans do not run past its end.
+    let mut paragraph: Vec<&str> = Vec::new();
+    let mut fenced = false;
+    for line in lines {
+        let fence = ["```", "~~~"]
+            .iter()
+            .any(|f| line.trim_start().starts_with(f));
+        if fenced || fence || line.trim().is_empty() {
+            flush(&mut paragraph, &mut out);
+            out.push(line.clone());
+            fenced ^= fence;
+        } else {
+            paragraph.push(line);
+        }
+    }
+    flush(&mut paragraph, &mut out);
+    out
+}
+
+/// The lines of `paragraph`, escaped, onto `out`.
+fn flush(paragraph: &mut Vec<&str>, out: &mut Vec<String>) {
+    if !paragraph.is_empty() {
+        out.extend(
+            escape_text(&paragraph.join("\n"))
+                .split('\n')
+                .map(str::to_string),
+        );
+        paragraph.clear();
+    }
+}
+
+/// [`escape_doc`] of one paragraph.
+fn escape_text(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '`' {
+            let n = chars[i..].iter().take_while(|&&c| c == '`').count();
+            let end = closing_run(&chars, i + n, n).unwrap_or(i + n);
+            out.extend(&chars[i..end]);
+            i = end;
+            continue;
+        }
+        let prev = i.checked_sub(1).map(|j| chars[j]);
+        let next = chars.get(i + 1).copied();
+        let opens = next.is_some_and(|n| !n.is_whitespace());
+        let escape = match c {
+            '[' | ']' | '\\' => true,
+            '*' => opens,
+            '_' => opens && !prev.is_some_and(char::is_alphanumeric),
+            '<' => next.is_some_and(|n| n.is_ascii_alphabetic() || "/!?".contains(n)),
+            _ => false,
+        };
+        if escape {
+            out.push('\\');
+        }
+        out.push(c);
+        i += 1;
+    }
+    out
+}
+
+/// The end of the run of exactly `n` backticks that closes a code span opened before `from`.
+fn closing_run(chars: &[char], from: usize, n: usize) -> Option<usize> {
+    let mut j = from;
+    while j < chars.len() {
+        if chars[j] == '`' {
+            let m = chars[j..].iter().take_while(|&&c| c == '`').count();
+            if m == n {
+                return Some(j + m);
+            }
+            j += m;
+        } else {
+            j += 1;
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::escape_doc;
+
+    fn esc(lines: &[&str]) -> Vec<String> {
+        escape_doc(&lines.iter().map(|l| l.to_string()).collect::<Vec<_>>())
+    }
+
+    #[test]
+    fn brackets_are_escaped_outside_code_spans_only() {
+        assert_eq!(
+            esc(&["R = 1 + 2s[v×] + 2[v×][v×], and `skew(v)` is `[v×]`."]),
+            ["R = 1 + 2s\\[v×\\] + 2\\[v×\\]\\[v×\\], and `skew(v)` is `[v×]`."]
+        );
+        // A span over two lines, and one of two backticks holding one.
+        assert_eq!(
+            esc(&["a `[x", "y]` b [c]", "``a ` [b]`` [d]"]),
+            ["a `[x", "y]` b \\[c\\]", "``a ` [b]`` \\[d\\]"]
+        );
+        // A lone backtick opens nothing: what follows is text.
+        assert_eq!(esc(&["a ` [b]"]), ["a ` \\[b\\]"]);
+    }
+
+    #[test]
+    fn emphasis_tags_and_backslashes_are_escaped_where_markdown_reads_them() {
+        assert_eq!(
+            esc(&["q* = (s, -v), (q₀ q₁)* and *x*, q_dot and _x_; u <= 1 <T> a\\b"]),
+            ["q* = (s, -v), (q₀ q₁)* and \\*x\\*, q_dot and \\_x_; u <= 1 \\<T> a\\\\b"]
+        );
+    }
+
+    #[test]
+    fn fenced_blocks_are_left_alone() {
+        assert_eq!(
+            esc(&["[a]", "```text", "[b] `", "```", "[c]", "", "[d]"]),
+            ["\\[a\\]", "```text", "[b] `", "```", "\\[c\\]", "", "\\[d\\]"]
+        );
+        assert!(esc(&[]).is_empty());
+        // A backtick does not open a span past the end of its paragraph.
+        assert_eq!(esc(&["a `", "", "[b] `"]), ["a `", "", "\\[b\\] `"]);
+    }
+}

@@ -19,6 +19,7 @@ mod rustdoc;
 
 pub use audit::read_audit;
 pub use conventions::conventions;
+pub use rustdoc::legend;
 pub(crate) use rustdoc::{checked_doc, function_doc};
 
 /// The command that regenerates the committed `CONVENTIONS.md`.

@@ -1,14 +1,17 @@
-//! The rustdoc of each generated function: its row, formula, layout map and operation count,
-//! and the lines of its checked `try_` variant.
+//! The rustdoc of each generated function: its row, its definition and the implementation the
+//! code computes, the layout map and the operation count, and the lines of its checked `try_`
+//! variant. What these lines mean is said once, in the crate-level doc of `quatspec`.
 
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{Checked, Entry, Spec};
+use quatspec_core::model::{Checked, Entry, EntryKind, Spec};
 
+use super::markdown::escape_doc;
 use crate::OpCount;
 
+/// The layout's index map and matrix orders, in one line.
 fn layout_doc(layout: Layout) -> String {
     format!(
-        "Layout `{}`: a quaternion is stored `{}` (index map {:?} into `(s, x, y, z)`); 4x4 \
+        "Layout `{}`: a quaternion is stored `{}` (index map `{:?}` into `(s, x, y, z)`); 4x4 \
          matrices are row-major with rows and columns in that order; 3x3 matrices are row-major \
          and act on column vectors.",
         layout.name(),
@@ -17,19 +20,42 @@ fn layout_doc(layout: Layout) -> String {
     )
 }
 
-/// The rustdoc lines of entry `e`'s generated function in `layout`, whose code takes `ops`.
+/// `Table row N (title)`, for an entry of a row.
+fn row_label(e: &Entry) -> Option<String> {
+    let row = e.row?;
+    Some(match e.row_title {
+        Some(title) => format!("Table row {row} ({title})"),
+        None => format!("Table row {row}"),
+    })
+}
+
+/// The entry's formula as a `text` block, under `what` (`Definition`, ..) with the spec file,
+/// the entry and its line.
+fn formula(spec: &Spec, e: &Entry, what: &str, lines: &mut Vec<String>) {
+    lines.push(format!(
+        "{what} (`{}`, entry `{}`, line {}):",
+        spec.file, e.name, e.pos.line
+    ));
+    lines.push(String::new());
+    lines.push("```text".into());
+    lines.extend(e.formula.lines().map(str::to_string));
+    lines.push("```".into());
+    lines.push(String::new());
+}
+
+/// The rustdoc lines of entry `e`'s generated function in `layout`, whose code takes `ops`: the
+/// entry's row and doc, its unit assumptions, its definition (a literal form's formula as the
+/// table writes it), the implementation the code computes if it has one, the layout map and
+/// the operation count.
 pub(crate) fn function_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String> {
-    let mut lines = Vec::new();
-    let row = e
-        .row
-        .map(|r| format!("Table row {r}"))
-        .unwrap_or_else(|| "Helper".into());
-    let mut doc = e.doc.iter();
-    match doc.next() {
-        Some(first) => lines.push(format!("{row}: {first}")),
-        None => lines.push(format!("{row}.")),
+    let mut text = e.doc.clone();
+    match (row_label(e), text.first_mut()) {
+        (Some(label), Some(first)) => *first = format!("{label}: {first}"),
+        (Some(label), None) => text.push(format!("{label}: `{}`.", e.name)),
+        (None, None) => text.push(format!("`{}`.", e.name)),
+        (None, Some(_)) => {}
     }
-    lines.extend(doc.cloned());
+    let mut lines = escape_doc(&text);
     lines.push(String::new());
     if !e.unit.is_empty() {
         let names: Vec<String> = e
@@ -40,36 +66,172 @@ pub(crate) fn function_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount)
         lines.push(format!("Assumes unit {}.", names.join(", ")));
         lines.push(String::new());
     }
-    lines.push(format!(
-        "Spec formula (`{}`, entry `{}`, line {}):",
-        spec.file, e.name, e.pos.line
-    ));
-    lines.push(String::new());
-    lines.push("```text".into());
-    lines.extend(e.formula.lines().map(|l| l.to_string()));
-    lines.push("```".into());
-    lines.push(String::new());
+    let what = match e.kind {
+        EntryKind::Literal => "The table's formula as written",
+        _ => "Definition",
+    };
+    formula(spec, e, what, &mut lines);
+    if let Some(i) = e.implementation.map(|i| &spec.entries[i]) {
+        lines.push(format!(
+            "Computed as `{}`, which the audit proves equal to the definition where both are \
+             polynomial and tests numerically elsewhere:",
+            i.name
+        ));
+        lines.push(String::new());
+        lines.extend(escape_doc(&i.doc));
+        lines.push(String::new());
+        formula(spec, i, "Implementation", &mut lines);
+    }
     lines.push(layout_doc(layout));
     lines.push(String::new());
-    lines.push(format!(
-        "Operations after CSE: {ops} (at a branch, the costlier arm, except for an `unlikely` one, which runs out of line; constants excluded)."
-    ));
+    lines.push(format!("Operations: {ops}."));
     lines
 }
 
 /// The rustdoc lines of the checked variant `c` of entry `e` in `layout`, whose guard takes
 /// `ops`.
 pub(crate) fn checked_doc(e: &Entry, c: &Checked, layout: Layout, ops: OpCount) -> Vec<String> {
+    let what = format!(
+        "`{}`, checked: `None` unless the guard holds, `{}`.",
+        e.name, c.text
+    );
+    let first = match row_label(e) {
+        Some(label) => format!("{label}: {what}"),
+        None => what,
+    };
     vec![
-        format!("Table row {}: `{}`, checked.", e.row.unwrap_or(0), e.name),
-        String::new(),
-        format!("`None` unless the guard holds: `{}`.", c.text),
+        escape_doc(&[first]).concat(),
         String::new(),
         layout_doc(layout),
         String::new(),
         format!(
-            "Operations of the guard after CSE: {ops}; then those of `{}`.",
+            "Operations: {ops} for the guard, then those of `{}`.",
             e.name
         ),
     ]
+}
+
+/// What the lines of each function's rustdoc state, as Markdown paragraphs: for the crate-level
+/// doc of `quatspec` and the head of a file of `quatspec-gen emit`.
+pub fn legend() -> Vec<String> {
+    vec![
+        "Each function's rustdoc gives its table row and what it computes, its definition as the \
+         spec writes it and, where the generated code computes an implementation of it (a form \
+         chosen for speed or accuracy), that implementation, which the audit proves equal to \
+         the definition where both are polynomial and tests numerically elsewhere. Then the \
+         layout's index map, and:"
+            .into(),
+        String::new(),
+        "- *Operations*: the arithmetic operations and calls of the generated code after \
+         common-subexpression elimination; at a branch, the costlier arm, except for an \
+         `unlikely` one, which runs out of line; constants excluded."
+            .into(),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::OpCount;
+
+    fn spec(src: &str) -> Spec {
+        quatspec_core::parse_spec("test.qspec", src).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    const SPEC: &str = r#"
+/// R = 1 + 2s[v×] + 2[v×][v×], `skew(v)` is `[v×]`.
+/// The second line.
+#[row(8)]
+#[unit(q)]
+pub fn to_matrix(q: Quat) -> Mat3 {
+    let (s, v) = q;
+    1 + 2 * s * skew(v) + 2 * skew(v) * skew(v)
+}
+
+/// A row-less function with an implementation.
+#[checked(try_plain, is_finite(x))]
+pub fn plain(x: Scalar) -> Scalar {
+    x * 2
+}
+
+/// x + x, the same number.
+#[implements(plain)]
+fn plain_doubled(x: Scalar) -> Scalar {
+    x + x
+}
+
+#[row(3)]
+pub fn undocumented(x: Scalar) -> Scalar {
+    x
+}
+"#;
+
+    fn doc_of(s: &Spec, name: &str) -> Vec<String> {
+        let e = s.entry(name).unwrap_or_else(|| panic!("{name}"));
+        function_doc(s, e, Layout::Vs, OpCount::default())
+    }
+
+    #[test]
+    fn a_function_of_a_row_has_its_row_definition_and_one_line_of_operations() {
+        let s = spec(SPEC);
+        let doc = doc_of(&s, "to_matrix");
+        assert_eq!(
+            doc[0],
+            "Table row 8 (Rotation matrix): R = 1 + 2s\\[v×\\] + 2\\[v×\\]\\[v×\\], `skew(v)` is `[v×]`."
+        );
+        assert_eq!(doc[1], "The second line.");
+        assert!(doc.contains(&"Assumes unit `q`.".to_string()));
+        let at = doc
+            .iter()
+            .position(|l| l == "Definition (`test.qspec`, entry `to_matrix`, line 6):")
+            .unwrap_or_else(|| panic!("{doc:#?}"));
+        assert_eq!(
+            doc[at + 2..at + 6],
+            [
+                "```text",
+                "let (s, v) = q;",
+                "1 + 2 * s * skew(v) + 2 * skew(v) * skew(v)",
+                "```"
+            ]
+        );
+        // The formula in its block keeps its brackets and stars as written.
+        assert!(doc
+            .iter()
+            .any(|l| l.starts_with("Layout `vs`: a quaternion is stored `[x, y, z, s]`")));
+        assert_eq!(doc.last().map(String::as_str), Some("Operations: 0."));
+        assert!(!doc.iter().any(|l| l.contains("Computed as")));
+    }
+
+    #[test]
+    fn an_entry_without_a_row_has_no_row_label() {
+        let s = spec(SPEC);
+        let doc = doc_of(&s, "plain");
+        assert_eq!(doc[0], "A row-less function with an implementation.");
+        let all = doc.join("\n");
+        assert!(
+            !all.contains("Table row") && !all.contains("Helper"),
+            "{all}"
+        );
+        assert!(
+            all.contains("Computed as `plain_doubled`, which the audit proves equal"),
+            "{all}"
+        );
+        assert!(all.contains("\n\nx + x, the same number.\n\nImplementation (`test.qspec`, entry `plain_doubled`, line 19):\n\n```text\nx + x\n```"), "{all}");
+        let e = s.entry("plain").unwrap_or_else(|| panic!("plain"));
+        let checked = e.checked.as_ref().unwrap_or_else(|| panic!("checked"));
+        let doc = checked_doc(e, checked, Layout::Sv, OpCount::default());
+        assert_eq!(
+            doc[0],
+            "`plain`, checked: `None` unless the guard holds, `is_finite(x)`."
+        );
+        assert_eq!(
+            doc[4],
+            "Operations: 0 for the guard, then those of `plain`."
+        );
+        // Without a doc, the name stands for it.
+        assert_eq!(
+            doc_of(&s, "undocumented")[0],
+            "Table row 3 (Transformations): `undocumented`."
+        );
+    }
 }

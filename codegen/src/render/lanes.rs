@@ -220,7 +220,7 @@ impl LaneOps {
             return format!(
                 "On x86-64 {what} ({} shuffles, {} products, {} sums and differences, {} sign \
                  flips{how}){after}: the same products summed in the same order as the scalar \
-                 form used elsewhere, so the same results, bit for bit (`codegen/src/lanes.rs`).\
+                 form used elsewhere, so the same results, bit for bit (`codegen/src/lanes/`).\
                  {set} Its `unsafe` block is the {loads} and the store to `[f32; 4]` that SSE2 \
                  intrinsics take.",
                 self.shuffles, self.products, self.sums, self.sign_flips
@@ -249,7 +249,7 @@ impl LaneOps {
             "On x86-64 the likely arm computes the four components at once with SSE2 ({}, {}, {}, \
              {}, {}, {}){sums}; the `unlikely` arm is the scalar code, out of line: the same \
              operations in the same order as the scalar form used elsewhere, so the same results, \
-             bit for bit (`codegen/src/lanes.rs`). Its `unsafe` block is the loads from and the \
+             bit for bit (`codegen/src/lanes/`). Its `unsafe` block is the loads from and the \
              store to `[f32; 4]` that SSE2 intrinsics take.",
             n(self.shuffles, "shuffle", "shuffles"),
             n(self.products, "product", "products"),
