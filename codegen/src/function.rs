@@ -4,6 +4,7 @@
 
 use quote::quote;
 
+use quatspec_core::accuracy::Accuracy;
 use quatspec_core::expand::{expand_entry, expand_with, Expanded};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Entry, Spec, Type};
@@ -37,14 +38,8 @@ pub fn generate_function(
     scalar: Scalar,
     lanes: bool,
 ) -> Vec<Function> {
-    function_from(
-        spec,
-        idx,
-        layout,
-        scalar,
-        lanes,
-        &EntryGraphs::of(spec, idx, layout),
-    )
+    let graphs = EntryGraphs::of(spec, idx, layout);
+    function_from(spec, idx, layout, scalar, None, lanes, &graphs)
 }
 
 /// An entry's expansions in one layout: its body and its checked variant's guard. They do not
@@ -67,12 +62,14 @@ impl EntryGraphs {
     }
 }
 
-/// [`generate_function`] from the entry's expansions.
+/// [`generate_function`] from the entry's expansions, with the rustdoc quoting the measured
+/// error of each function from `accuracy`.
 pub(crate) fn function_from(
     spec: &Spec,
     idx: usize,
     layout: Layout,
     scalar: Scalar,
+    accuracy: Option<&Accuracy>,
     lanes: bool,
     graphs: &EntryGraphs,
 ) -> Vec<Function> {
@@ -84,7 +81,12 @@ pub(crate) fn function_from(
         .flatten();
     let ops = body.ops();
     let (stmts, result) = render::scalar::result(&body, e.ret, scalar);
-    let mut doc = docs::function_doc(spec, e, layout, ops);
+    let target = docs::Target {
+        layout,
+        scalar,
+        accuracy,
+    };
+    let mut doc = docs::function_doc(spec, e, ops, target);
     let scalar_body = ast::block(stmts, result);
     let fn_body = match lane_form {
         None => scalar_body.stmts,
@@ -116,7 +118,7 @@ pub(crate) fn function_from(
     if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
         let guard = plan::plan(&g.graph, &g.outputs, &e.params, layout, scalar);
         let ops = guard.ops();
-        let doc = docs::checked_doc(e, c, layout, ops);
+        let doc = docs::checked_doc(e, c, ops, target);
         // The guard reads only some parameters; the call reads them all.
         let (stmts, cond) = render::scalar::condition(&guard, scalar);
         // if guard { Some(name(args..)) } else { None }

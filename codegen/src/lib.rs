@@ -20,6 +20,7 @@ mod text;
 
 use std::collections::BTreeSet;
 
+use quatspec_core::accuracy::Accuracy;
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Func, Spec};
 
@@ -119,36 +120,70 @@ pub fn generate_module(
     selection: &Selection,
     provenance: &Provenance,
 ) -> Module {
-    quatspec_core::stack::on_big_stack(|| {
-        let mut graphs = Vec::new();
-        module_from(
-            spec,
-            layout,
-            scalar,
-            backend,
-            selection,
-            provenance,
-            &mut graphs,
-        )
-    })
+    generate_measured_module(spec, layout, scalar, backend, selection, provenance, None)
 }
 
-/// [`generate_module`], with the expansions of the layout's entries by index, filled as they
-/// are first needed.
-fn module_from(
+/// [`generate_module`], with each function's rustdoc quoting its measured error from
+/// `accuracy` (the audit's measurements of this spec's functions, [`project_accuracy`] for the
+/// project's).
+pub fn generate_measured_module(
     spec: &Spec,
     layout: Layout,
     scalar: Scalar,
     backend: MathBackend,
     selection: &Selection,
     provenance: &Provenance,
-    graphs: &mut Vec<Option<function::EntryGraphs>>,
+    accuracy: Option<&Accuracy>,
 ) -> Module {
-    let (file, functions) = module::tree(spec, layout, scalar, backend, selection, graphs);
+    let job = Job {
+        spec,
+        layout,
+        scalar,
+        backend,
+        selection,
+        provenance,
+        accuracy,
+    };
+    quatspec_core::stack::on_big_stack(|| module_from(&job, &mut Vec::new()))
+}
+
+/// What one module is generated from.
+pub(crate) struct Job<'a> {
+    pub spec: &'a Spec,
+    pub layout: Layout,
+    pub scalar: Scalar,
+    pub backend: MathBackend,
+    pub selection: &'a Selection,
+    pub provenance: &'a Provenance,
+    /// The measured error of each function, for its rustdoc.
+    pub accuracy: Option<&'a Accuracy>,
+}
+
+/// The module of `job`, with the expansions of the layout's entries by index, filled as they
+/// are first needed.
+fn module_from(job: &Job, graphs: &mut Vec<Option<function::EntryGraphs>>) -> Module {
+    let (file, functions) = module::tree(job, graphs);
     Module {
-        text: text::module_text(spec, layout, scalar, provenance, &file),
+        text: text::module_text(job.spec, job.layout, job.scalar, job.provenance, &file),
         functions,
     }
+}
+
+/// The audit's measurements of the project's functions: the committed accuracy file
+/// ([`quatspec_core::ACCURACY_FILE`]).
+pub fn project_accuracy() -> Result<Accuracy, String> {
+    Accuracy::from_json(quatspec_core::ACCURACY_SOURCE).map_err(|e| {
+        format!(
+            "{}: {e}: rerun `{}`",
+            quatspec_core::ACCURACY_FILE,
+            quatspec_core::accuracy::COMMAND
+        )
+    })
+}
+
+/// Whether `spec` is the project's own, which [`project_accuracy`] measures.
+pub fn is_project_spec(spec: &Spec) -> bool {
+    spec.file == quatspec_core::SPEC_FILE && spec.source == quatspec_core::SPEC_SOURCE
 }
 
 /// The file name of the crate module for a layout and scalar type (`sv_f64.rs`).
@@ -169,21 +204,27 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
         table: true,
         scalar_only: false,
     };
+    // The committed measurements are of the project's spec only.
+    let accuracy = is_project_spec(spec)
+        .then(|| project_accuracy().unwrap_or_else(|e| panic!("quatspec-codegen: {e}")));
     let layout_modules = |layout: Layout| {
         let mut graphs = Vec::new();
         Scalar::ALL
             .iter()
             .map(|&scalar| {
-                let module = module_from(
+                let job = Job {
                     spec,
                     layout,
                     scalar,
-                    MathBackend::CrateFeatures,
-                    &sel,
-                    &prov,
-                    &mut graphs,
-                );
-                (module_file_name(layout, scalar), module)
+                    backend: MathBackend::CrateFeatures,
+                    selection: &sel,
+                    provenance: &prov,
+                    accuracy: accuracy.as_ref(),
+                };
+                (
+                    module_file_name(layout, scalar),
+                    module_from(&job, &mut graphs),
+                )
             })
             .collect::<Vec<_>>()
     };
@@ -252,8 +293,16 @@ mod tests {
         };
         for layout in Layout::ALL {
             for scalar in Scalar::ALL {
-                let backend = MathBackend::CrateFeatures;
-                let (file, _) = module::tree(&spec, layout, scalar, backend, &sel, &mut Vec::new());
+                let job = Job {
+                    spec: &spec,
+                    layout,
+                    scalar,
+                    backend: MathBackend::CrateFeatures,
+                    selection: &sel,
+                    provenance: &Provenance::crate_build(),
+                    accuracy: None,
+                };
+                let (file, _) = module::tree(&job, &mut Vec::new());
                 let text = prettyplease::unparse(&file);
                 let parsed = syn::parse_file(&text).unwrap_or_else(|e| panic!("{e}"));
                 assert_eq!(parsed.items.len(), file.items.len());

@@ -3,22 +3,25 @@
 
 use std::collections::BTreeSet;
 
-use quatspec_core::layout::Layout;
-use quatspec_core::model::{Entry, EntryKind, Func, Spec};
+use quatspec_core::model::{Entry, EntryKind, Func};
 
 use crate::function::{function_from, EntryGraphs};
-use crate::{ast, math, MathBackend, OpCount, Scalar, Selection};
+use crate::{ast, math, Job, OpCount, Selection};
 
 /// The syntax tree of a module's body, and its functions' operation counts, with the
 /// expansions of the layout's entries by index (`graphs`), filled as they are first needed.
 pub(crate) fn tree(
-    spec: &Spec,
-    layout: Layout,
-    scalar: Scalar,
-    backend: MathBackend,
-    selection: &Selection,
+    job: &Job,
     graphs: &mut Vec<Option<EntryGraphs>>,
 ) -> (syn::File, Vec<(String, OpCount)>) {
+    let Job {
+        spec,
+        layout,
+        scalar,
+        backend,
+        selection,
+        ..
+    } = *job;
     graphs.resize_with(spec.entries.len(), || None);
     let mut funcs: BTreeSet<Func> = BTreeSet::new();
     let mut items: Vec<syn::Item> = Vec::new();
@@ -30,14 +33,9 @@ pub(crate) fn tree(
             continue;
         }
         let entry_graphs = graphs[i].get_or_insert_with(|| EntryGraphs::of(spec, i, layout));
-        for f in function_from(
-            spec,
-            i,
-            layout,
-            scalar,
-            !selection.scalar_only,
-            entry_graphs,
-        ) {
+        let lanes = !selection.scalar_only;
+        let accuracy = job.accuracy;
+        for f in function_from(spec, i, layout, scalar, accuracy, lanes, entry_graphs) {
             if e.kind == EntryKind::Public && f.name != e.name && !selection.names(&f.name) {
                 continue;
             }

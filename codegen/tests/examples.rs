@@ -21,7 +21,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use quatspec_codegen::{
-    generate_crate, generate_module, MathBackend, Module, Provenance, Scalar, Selection,
+    generate_crate, generate_measured_module, generate_module, project_accuracy, MathBackend,
+    Module, Provenance, Scalar, Selection,
 };
 use quatspec_core::{parse_spec, parse_spec_bytes, Layout, Pos, Spec, SpecError};
 
@@ -485,6 +486,7 @@ fn generating_the_project_spec_twice_gives_identical_text() {
     // dependence of the text on those, or on state left by an earlier module, shows here.
     let second = std::thread::spawn(move || {
         let spec = parse();
+        let accuracy = project_accuracy().unwrap_or_else(|e| panic!("{e}"));
         let prov = Provenance::crate_build();
         let sel = Selection {
             functions: None,
@@ -495,13 +497,14 @@ fn generating_the_project_spec_twice_gives_identical_text() {
         for scalar in Scalar::ALL.iter().rev() {
             for layout in Layout::ALL.iter().rev() {
                 let name = quatspec_codegen::module_file_name(*layout, *scalar);
-                let m = generate_module(
+                let m = generate_measured_module(
                     &spec,
                     *layout,
                     *scalar,
                     MathBackend::CrateFeatures,
                     &sel,
                     &prov,
+                    Some(&accuracy),
                 );
                 modules.push((name, m));
             }

@@ -1,10 +1,13 @@
 //! The rustdoc of the generated functions: rustdoc reads none of its text as a link, a
-//! function without a row has no row label, and each function states its row, definition and
-//! operation count.
+//! function without a row has no row label, and each function states its row, definition,
+//! operation count and, for the project's spec, the error the audit measured of it.
 
-use quatspec_codegen::Scalar;
-use quatspec_codegen::{generate_crate, generate_module, MathBackend, Provenance, Selection};
-use quatspec_core::Layout;
+use quatspec_codegen::{
+    generate_crate, generate_module, MathBackend, Provenance, Scalar, Selection,
+};
+use quatspec_core::accuracy::Accuracy;
+use quatspec_core::report;
+use quatspec_core::{EntryKind, Layout};
 
 /// The paragraphs of the doc comments (`///`) of a generated file, outside fenced code blocks.
 fn doc_paragraphs(text: &str) -> Vec<String> {
@@ -189,4 +192,118 @@ fn a_function_without_a_row_has_no_row_label() {
     }
     let length = rustdoc_of(&module.text, "length").join("\n");
     assert!(length.contains("Computed as `length_scaled`"), "{length}");
+}
+
+/// The rustdoc of every public function and checked variant of the project, in each module of
+/// the crate, by (module file, function name).
+fn crate_rustdoc() -> Vec<(String, String, Vec<String>)> {
+    let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
+    let mut out = Vec::new();
+    for (file, module) in generate_crate(&spec) {
+        for e in spec.entries.iter().filter(|e| e.kind == EntryKind::Public) {
+            let names = std::iter::once(&e.name).chain(e.checked.as_ref().map(|c| &c.name));
+            for name in names {
+                out.push((file.clone(), name.clone(), rustdoc_of(&module.text, name)));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn each_function_quotes_its_committed_measured_error() {
+    let accuracy =
+        Accuracy::from_json(quatspec_core::ACCURACY_SOURCE).unwrap_or_else(|e| panic!("{e}"));
+    let mut quoted = 0;
+    for (file, name, doc) in crate_rustdoc() {
+        let layout = if file.starts_with("sv") {
+            Layout::Sv
+        } else {
+            Layout::Vs
+        };
+        let scalar = if file.contains("f32") {
+            report::Scalar::F32
+        } else {
+            report::Scalar::F64
+        };
+        let lines: Vec<&String> = doc
+            .iter()
+            .filter(|l| l.starts_with("Measured error"))
+            .collect();
+        assert_eq!(lines.len(), 1, "{file} {name}: {doc:#?}");
+        let want = match accuracy.of_function(&name, layout, scalar) {
+            Some(m) => {
+                quoted += 1;
+                format!(
+                    "Measured error: at most {} ulp (`{}`, `{}`; {} ",
+                    m.worst_ulp,
+                    scalar.name(),
+                    layout.name(),
+                    m.checks
+                )
+            }
+            None => "Measured error: no check of the audit measures it yet.".into(),
+        };
+        assert!(
+            lines[0].starts_with(&want),
+            "{file} {name}: {} is not {want}",
+            lines[0]
+        );
+    }
+    // Every measurement of the file is quoted by the function it measures.
+    assert_eq!(quoted, accuracy.functions.len());
+    // One figure, read back: `mul` in `sv::f32`.
+    let m = accuracy
+        .of_function("mul", Layout::Sv, report::Scalar::F32)
+        .unwrap_or_else(|| panic!("mul is measured"));
+    let (_, _, doc) = crate_rustdoc()
+        .into_iter()
+        .find(|(f, n, _)| f == "sv_f32.rs" && n == "mul")
+        .unwrap_or_else(|| panic!("no mul"));
+    assert!(doc.contains(&format!(
+        "Measured error: at most {} ulp (`f32`, `sv`; {} check{} of the audit).",
+        m.worst_ulp,
+        m.checks,
+        if m.checks == 1 { "" } else { "s" }
+    )));
+}
+
+#[test]
+fn emit_quotes_the_measurements_of_the_projects_spec_only() {
+    let gen = env!("CARGO_BIN_EXE_quatspec-gen");
+    let emit = |extra: &[&str]| {
+        let out = std::process::Command::new(gen)
+            .args([
+                "emit",
+                "--layout",
+                "vs",
+                "--scalar",
+                "f64",
+                "--functions",
+                "mul,try_normalize",
+            ])
+            .args(extra)
+            .output()
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let project = emit(&[]);
+    assert_eq!(
+        project.matches("\n/// Measured error: ").count(),
+        3,
+        "{project}"
+    );
+    assert!(project.contains("\n//! - *Measured error*: "));
+    let spec = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../core/spec/quaternions.qspec"
+    );
+    let other = emit(&["--spec", spec]);
+    assert!(!other.contains("Measured error"), "{other}");
+    assert!(other.contains("\n//! - *Operations*: "));
 }

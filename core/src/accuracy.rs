@@ -34,6 +34,10 @@ pub struct Measured {
 pub const COMMAND: &str =
     "cargo run --release -p quatspec-verify -- --accuracy core/spec/accuracy.json";
 
+/// The random cases of each numeric check in the run that [`COMMAND`] records, after the
+/// check's hard cases: the audit's default (`quatspec-verify --cases N`).
+pub const CASES: usize = 10_000;
+
 impl Accuracy {
     /// The accuracy the checks of the generated code among `checks` measured: only the checks
     /// that measure an accuracy ([`Check::accuracy`]) and passed count (a failed check's error

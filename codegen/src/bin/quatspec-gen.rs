@@ -13,7 +13,9 @@ use std::panic::{self, AssertUnwindSafe};
 use std::process::ExitCode;
 
 use quatspec_codegen::docs::{conventions, legend, read_audit};
-use quatspec_codegen::{generate_module, MathBackend, Provenance, Scalar, Selection};
+use quatspec_codegen::{
+    generate_measured_module, project_accuracy, MathBackend, Provenance, Scalar, Selection,
+};
 use quatspec_core::model::{EntryKind, Spec};
 use quatspec_core::Layout;
 
@@ -371,19 +373,25 @@ fn emit(opts: &Options, args: &[String]) -> Result<(), Failure> {
         spec_file: spec.file.clone(),
         command: format!("quatspec-gen {}", words.join(" ")),
     };
+    // The committed measurements are of the project's spec: `--spec FILE` quotes none.
+    let accuracy = match opts.spec {
+        None => Some(project_accuracy().map_err(failure)?),
+        Some(_) => None,
+    };
     let module = guarded("generating the code", || {
-        generate_module(
+        generate_measured_module(
             &spec,
             layout,
             scalar,
             MathBackend::Std,
             &selection,
             &provenance,
+            accuracy.as_ref(),
         )
     })?;
     // The header names the command; say where it comes from. The file's own doc says once what
     // each function's rustdoc states.
-    let legend: String = legend()
+    let legend: String = legend(accuracy.is_some())
         .iter()
         .map(|l| format!("//!{}{l}\n", if l.is_empty() { "" } else { " " }))
         .collect();

@@ -20,7 +20,7 @@ mod rustdoc;
 pub use audit::read_audit;
 pub use conventions::conventions;
 pub use rustdoc::legend;
-pub(crate) use rustdoc::{checked_doc, function_doc};
+pub(crate) use rustdoc::{checked_doc, function_doc, Target};
 
 /// The command that regenerates the committed `CONVENTIONS.md`.
 pub const DOC_COMMAND: &str =

@@ -2,11 +2,45 @@
 //! code computes, the layout map and the operation count, and the lines of its checked `try_`
 //! variant. What these lines mean is said once, in the crate-level doc of `quatspec`.
 
+use quatspec_core::accuracy::{self, Accuracy};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Checked, Entry, EntryKind, Spec};
+use quatspec_core::report;
 
 use super::markdown::escape_doc;
-use crate::OpCount;
+use crate::{OpCount, Scalar};
+
+/// The module a function's rustdoc is written for, and the audit's measurements of its
+/// functions, if the rustdoc is to quote them.
+#[derive(Clone, Copy)]
+pub(crate) struct Target<'a> {
+    pub layout: Layout,
+    pub scalar: Scalar,
+    pub accuracy: Option<&'a Accuracy>,
+}
+
+impl Target<'_> {
+    /// The line with the measured error of function `name` in this module, if there are
+    /// measurements to quote: the figure, or that no check measures it yet.
+    fn accuracy_line(&self, name: &str) -> Option<String> {
+        let scalar = match self.scalar {
+            Scalar::F32 => report::Scalar::F32,
+            Scalar::F64 => report::Scalar::F64,
+        };
+        let measured = self.accuracy?.of_function(name, self.layout, scalar);
+        Some(match measured {
+            Some(m) => format!(
+                "Measured error: at most {} ulp (`{}`, `{}`; {} {} of the audit).",
+                m.worst_ulp,
+                scalar.name(),
+                self.layout.name(),
+                m.checks,
+                if m.checks == 1 { "check" } else { "checks" }
+            ),
+            None => "Measured error: no check of the audit measures it yet.".into(),
+        })
+    }
+}
 
 /// The layout's index map and matrix orders, in one line.
 fn layout_doc(layout: Layout) -> String {
@@ -47,7 +81,7 @@ fn formula(spec: &Spec, e: &Entry, what: &str, lines: &mut Vec<String>) {
 /// entry's row and doc, its unit assumptions, its definition (a literal form's formula as the
 /// table writes it), the implementation the code computes if it has one, the layout map and
 /// the operation count.
-pub(crate) fn function_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount) -> Vec<String> {
+pub(crate) fn function_doc(spec: &Spec, e: &Entry, ops: OpCount, target: Target) -> Vec<String> {
     let mut text = e.doc.clone();
     match (row_label(e), text.first_mut()) {
         (Some(label), Some(first)) => *first = format!("{label}: {first}"),
@@ -82,15 +116,22 @@ pub(crate) fn function_doc(spec: &Spec, e: &Entry, layout: Layout, ops: OpCount)
         lines.push(String::new());
         formula(spec, i, "Implementation", &mut lines);
     }
-    lines.push(layout_doc(layout));
+    lines.push(layout_doc(target.layout));
     lines.push(String::new());
     lines.push(format!("Operations: {ops}."));
+    // A literal form is the table's formula, audited against the function, not for accuracy.
+    if e.kind != EntryKind::Literal {
+        if let Some(line) = target.accuracy_line(&e.name) {
+            lines.push(String::new());
+            lines.push(line);
+        }
+    }
     lines
 }
 
 /// The rustdoc lines of the checked variant `c` of entry `e` in `layout`, whose guard takes
 /// `ops`.
-pub(crate) fn checked_doc(e: &Entry, c: &Checked, layout: Layout, ops: OpCount) -> Vec<String> {
+pub(crate) fn checked_doc(e: &Entry, c: &Checked, ops: OpCount, target: Target) -> Vec<String> {
     let what = format!(
         "`{}`, checked: `None` unless the guard holds, `{}`.",
         e.name, c.text
@@ -99,34 +140,67 @@ pub(crate) fn checked_doc(e: &Entry, c: &Checked, layout: Layout, ops: OpCount) 
         Some(label) => format!("{label}: {what}"),
         None => what,
     };
-    vec![
+    let mut lines = vec![
         escape_doc(&[first]).concat(),
         String::new(),
-        layout_doc(layout),
+        layout_doc(target.layout),
         String::new(),
         format!(
             "Operations: {ops} for the guard, then those of `{}`.",
             e.name
         ),
-    ]
+    ];
+    if let Some(line) = target.accuracy_line(&c.name) {
+        lines.push(String::new());
+        lines.push(line);
+    }
+    lines
 }
 
 /// What the lines of each function's rustdoc state, as Markdown paragraphs: for the crate-level
-/// doc of `quatspec` and the head of a file of `quatspec-gen emit`.
-pub fn legend() -> Vec<String> {
-    vec![
+/// doc of `quatspec` and the head of a file of `quatspec-gen emit`; `measured` where the
+/// rustdoc quotes the audit's measured errors.
+pub fn legend(measured: bool) -> Vec<String> {
+    let mut lines = vec![
         "Each function's rustdoc gives its table row and what it computes, its definition as the \
          spec writes it and, where the generated code computes an implementation of it (a form \
          chosen for speed or accuracy), that implementation, which the audit proves equal to \
          the definition where both are polynomial and tests numerically elsewhere. Then the \
          layout's index map, and:"
-            .into(),
+            .to_string(),
         String::new(),
         "- *Operations*: the arithmetic operations and calls of the generated code after \
          common-subexpression elimination; at a branch, the costlier arm, except for an \
          `unlikely` one, which runs out of line; constants excluded."
-            .into(),
-    ]
+            .to_string(),
+    ];
+    if measured {
+        lines.push(format!(
+            "- *Measured error*: the worst error of the generated function in the audit's checks \
+             of the generated code, in units of its scalar type's machine epsilon ε relative to \
+             the size of the values compared (the error in ulp of a value of that size), over \
+             each check's {} random cases, the audit's default, plus its hard cases. The figures \
+             are those of `{}`, which `{}` writes and a test of the audit keeps fresh; a function \
+             no check measures yet says so.",
+            thousands(accuracy::CASES),
+            quatspec_core::ACCURACY_FILE,
+            accuracy::COMMAND
+        ));
+    }
+    lines
+}
+
+/// `10000` as `10,000`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
 }
 
 #[cfg(test)]
@@ -168,7 +242,12 @@ pub fn undocumented(x: Scalar) -> Scalar {
 
     fn doc_of(s: &Spec, name: &str) -> Vec<String> {
         let e = s.entry(name).unwrap_or_else(|| panic!("{name}"));
-        function_doc(s, e, Layout::Vs, OpCount::default())
+        let target = Target {
+            layout: Layout::Vs,
+            scalar: Scalar::F32,
+            accuracy: None,
+        };
+        function_doc(s, e, OpCount::default(), target)
     }
 
     #[test]
@@ -219,7 +298,12 @@ pub fn undocumented(x: Scalar) -> Scalar {
         assert!(all.contains("\n\nx + x, the same number.\n\nImplementation (`test.qspec`, entry `plain_doubled`, line 19):\n\n```text\nx + x\n```"), "{all}");
         let e = s.entry("plain").unwrap_or_else(|| panic!("plain"));
         let checked = e.checked.as_ref().unwrap_or_else(|| panic!("checked"));
-        let doc = checked_doc(e, checked, Layout::Sv, OpCount::default());
+        let target = Target {
+            layout: Layout::Sv,
+            scalar: Scalar::F64,
+            accuracy: None,
+        };
+        let doc = checked_doc(e, checked, OpCount::default(), target);
         assert_eq!(
             doc[0],
             "`plain`, checked: `None` unless the guard holds, `is_finite(x)`."
