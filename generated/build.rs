@@ -1,6 +1,7 @@
-//! Generates the four modules of `quatspec` from the spec into OUT_DIR.
+//! Generates the four modules of `quatspec` from the spec into OUT_DIR, with the crate-level
+//! doc (`crate_doc.md`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn main() {
     println!("cargo:rerun-if-changed={}", quatspec_core_path());
@@ -24,18 +25,22 @@ fn main() {
             std::process::exit(1);
         }
     }
-    for (name, module) in quatspec_codegen::generate_crate(&spec) {
-        let mut targets = vec![out_dir.join(&name)];
-        if let Some(d) = &dump {
-            targets.push(d.join(&name));
-        }
-        for path in targets {
-            if let Err(e) = std::fs::write(&path, &module.text) {
+    let write = |name: &str, text: &str| {
+        for dir in std::iter::once(&out_dir).chain(&dump) {
+            let path = Path::new(dir).join(name);
+            if let Err(e) = std::fs::write(&path, text) {
                 eprintln!("cannot write {}: {e}", path.display());
                 std::process::exit(1);
             }
         }
+    };
+    for (name, module) in quatspec_codegen::generate_crate(&spec) {
+        write(&name, &module.text);
     }
+    write(
+        quatspec_codegen::CRATE_DOC_FILE,
+        &quatspec_codegen::docs::crate_doc(&spec),
+    );
 }
 
 fn quatspec_core_path() -> &'static str {

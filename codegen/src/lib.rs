@@ -32,6 +32,9 @@ pub use quatspec_core::{project_spec, SPEC_PATH};
 /// The generator's version, written into every header.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
+/// The file the build of `quatspec` writes its crate-level doc to ([`docs::crate_doc`]).
+pub const CRATE_DOC_FILE: &str = "crate_doc.md";
+
 /// The environment variable that makes the build also write the generated sources to a folder.
 pub const DUMP_DIR_VAR: &str = "QUATSPEC_DUMP_DIR";
 

@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use quatspec_core::model::{Entry, EntryKind, Func};
 
 use crate::function::{function_from, EntryGraphs};
-use crate::{ast, math, Job, OpCount, Selection};
+use crate::{ast, docs, math, Job, OpCount, Selection};
 
 /// The syntax tree of a module's body, and its functions' operation counts, with the
 /// expansions of the layout's entries by index (`graphs`), filled as they are first needed.
@@ -53,17 +53,15 @@ pub(crate) fn tree(
         math::module(&funcs, scalar, backend).into_iter().collect();
     file_items.extend(items);
     if !table_items.is_empty() {
-        let doc = [
-            " The table's formulas exactly as written, for the audit: they fail where the table",
-            " fails (division by zero at the identity, half turns, ω = 0). Use the functions of",
-            " the parent module instead.",
-        ];
         let mut content = Vec::new();
         if table_funcs {
             content.push(ast::item_use(&["super", "math"], false));
         }
         content.extend(table_items);
-        let doc = doc.iter().map(|l| ast::doc(l)).collect();
+        let doc = docs::TABLE_MODULE
+            .iter()
+            .map(|l| ast::doc(&format!(" {l}")))
+            .collect();
         file_items.push(ast::item_mod(doc, true, "table", content));
     }
     let file = syn::File {

@@ -8,7 +8,7 @@ use quatspec_core::model::{EntryKind, Spec};
 use quatspec_core::report::{Report, Status};
 
 use super::markdown::{cell, eqs, m, per_layout};
-use super::{audit, evaluate, latex, AUDIT_COMMAND, DOC_COMMAND};
+use super::{audit, evaluate, latex, rules, AUDIT_COMMAND, DOC_COMMAND};
 use crate::{op_counts, sha256_hex, Scalar, VERSION};
 
 /// The rows that entries of the spec name, in order.
@@ -127,8 +127,7 @@ impl Doc<'_> {
         self.line("## The conventions");
         self.blank();
         // Hamilton product, with the basis products computed from the spec's `mul`.
-        let mut item =
-            String::from("1. **Hamilton product** (`mul`): `i j = k`, `i² = j² = k² = ijk = -1`.");
+        let mut item = format!("1. {}", rules::HAMILTON.line());
         if let Some(i) = spec.index_of("mul") {
             let def = latex::definition(spec, i, Layout::Sv);
             let _ = write!(item, " In the spec (`sv` order): {}.", eqs(&def));
@@ -136,22 +135,11 @@ impl Doc<'_> {
         }
         self.line(&item);
         // Active rotation.
-        let mut item = String::from(
-            "2. **Active rotation** (`rotate`): `p' = q p q*` turns the vector `p` by the rotation \
-             `q` in a fixed frame (the vector moves, not the frame); `rotate_inverse` is `q* p q`. \
-             `q = (cos(θ/2), ẑ sin(θ/2))` turns by `θ` about the unit axis `ẑ`, counterclockwise \
-             seen from the tip of `ẑ` (right-hand rule).",
-        );
+        let mut item = format!("2. {}", rules::ROTATION.line());
         item.extend(evaluate::quarter_turn_rotation(spec));
         self.line(&item);
         // The frame of ω.
-        let mut item = String::from(
-            "3. **The frame of ω** (`derivative`, `angular_velocity`, `step`, `integrate`): \
-             `q̇ = ½ (0, ω) ⊗ q`, with `ω` multiplied on the left, so `ω` is the angular velocity \
-             in the fixed frame, the frame `rotate(q, ·)` maps into (the table's \"frame \
-             velocity\"). A body-frame `ω_b` is `rotate_inverse(q, ω)`; its derivative would be \
-             `½ q ⊗ (0, ω_b)`, which the spec does not use.",
-        );
+        let mut item = format!("3. {}", rules::FRAME.line());
         if let Some(i) = spec.index_of("derivative") {
             let def = latex::definition(spec, i, Layout::Sv);
             let _ = write!(item, " In the spec (`sv` order): {}", eqs(&def));
@@ -162,33 +150,15 @@ impl Doc<'_> {
         }
         self.line(&item);
         // Matrices.
-        let mut item = String::from(
-            "4. **Matrices**: a 3x3 matrix `[[T; 3]; 3]` is row-major, `m[i][j]` is the table's \
-             `R_(i+1)(j+1)`, and it acts on column vectors: `p' = R p`, with \
-             `to_rotation_matrix(q) p = rotate(q, p)`. A 4x4 matrix `[[T; 4]; 4]` is row-major \
-             with rows and columns in the module's layout order, acting on the quaternion stored \
-             as a column: `mul(a, b) = left_matrix(a) b = right_matrix(b) a`.",
-        );
+        let mut item = format!("4. {}", rules::MATRICES.line());
         item.extend(evaluate::quarter_turn_matrix(spec));
         self.line(&item);
         // Sign choices.
-        for (n, name, summary) in [
-            (
-                5,
-                "from_rotation_matrix",
-                "returns the unit quaternion with `s ≥ 0`; at an exact half turn (`s = 0`) `z` \
-                 is positive where `z² > x² + y²`, and otherwise the larger of `x` and `y` by \
-                 magnitude (`x` on a tie). \
-                 `try_from_rotation_matrix` returns `None` unless the matrix is a rotation.",
-            ),
-            (
-                6,
-                "to_rotation_vector",
-                "returns `φ` with `‖φ‖ ≤ π`, the same for `q` and `-q` (it uses the sign of `s`); \
-                 at `s = 0` (a half turn) the first nonzero of `φ`'s `x, y, z` is positive.",
-            ),
+        for (n, name, rule) in [
+            (5, "from_rotation_matrix", &rules::FROM_ROTATION_MATRIX),
+            (6, "to_rotation_vector", &rules::TO_ROTATION_VECTOR),
         ] {
-            let mut item = format!("{n}. **`{name}`** {summary}");
+            let mut item = format!("{n}. {}", rule.line());
             if let Some(e) = spec.entry(name) {
                 let doc = e.doc.join(" ");
                 if !doc.is_empty() {

@@ -1,6 +1,7 @@
 //! The rustdoc of each generated function: its row, its definition and the implementation the
-//! code computes, the layout map and the operation count, and the lines of its checked `try_`
-//! variant. What these lines mean is said once, in the crate-level doc of `quatspec`.
+//! code computes, the layout map, the operation count and the measured error, and the lines of
+//! its checked `try_` variant and of the `table` module; and what these lines mean
+//! ([`legend`]), which the crate-level doc of `quatspec` says once.
 
 use quatspec_core::accuracy::{self, Accuracy};
 use quatspec_core::layout::Layout;
@@ -156,6 +157,13 @@ pub(crate) fn checked_doc(e: &Entry, c: &Checked, ops: OpCount, target: Target) 
     }
     lines
 }
+
+/// The doc of each module's `table` module, by line.
+pub(crate) const TABLE_MODULE: [&str; 3] = [
+    "The table's formulas exactly as written, for the audit: they fail where the table",
+    "fails (division by zero at the identity, half turns, ω = 0). Use the functions of",
+    "the parent module instead.",
+];
 
 /// What the lines of each function's rustdoc state, as Markdown paragraphs: for the crate-level
 /// doc of `quatspec` and the head of a file of `quatspec-gen emit`; `measured` where the

@@ -1,6 +1,6 @@
 //! The LaTeX of the typed model: each entry's definition, claims and guard, for one layout.
 //!
-//! Every formula comes from an entry's checked body ([`TExpr`]), rendered for one storage layout:
+//! Every formula comes from an entry's checked body ([`quatspec_core::model::TExpr`]), rendered for one storage layout:
 //!
 //! - a quaternion `(s, v)` is a column in the layout's order: `(s; v)` in `sv`, `(v; s)` in `vs`;
 //! - a block matrix `[[a, r], [c, M]]` is a `bmatrix` with its blocks in the layout's order
@@ -25,8 +25,8 @@
 //! The output never contains `|`, so that it can stand in a Markdown table cell, and it is meant
 //! for GitHub's inline math (the `` $`..`$ `` form, whose content Markdown leaves alone).
 //!
-//! [`symbols`] writes the names (locals, and the table's notation for calls of its entries),
-//! [`expr`] the expressions.
+//! `symbols.rs` writes the names (locals, and the table's notation for calls of its entries),
+//! `expr.rs` the expressions.
 
 mod expr;
 mod symbols;
