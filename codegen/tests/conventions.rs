@@ -344,3 +344,126 @@ fn report_of(hash: &str) -> String {
 "#
     )
 }
+
+/// A report with the checks of `mul`'s implementation: proved exactly on `sv`, passed on `vs`,
+/// and a failed finiteness check.
+fn implementation_report(hash: &str) -> String {
+    let check = |layout: &str, scalar: &str, claim: &str, status: &str| {
+        format!(
+            r#"{{"row": 6, "layout": "{layout}", "scalar": "{scalar}", "subject": "spec", "name": "mul", "claim": "{claim}", "status": "{status}", "cases": 10009, "undefined": 0, "failures": 0, "max_error": 0.0, "tolerance": 0.0}}"#
+        )
+    };
+    let equal = "mul as generated (mul_paired) equals its definition";
+    let checks = [
+        check("sv", "exact", equal, "proved"),
+        check(
+            "vs",
+            "f64",
+            &format!("{equal} where the definition is finite"),
+            "passed",
+        ),
+        check(
+            "vs",
+            "f64",
+            "mul as generated is finite wherever its definition is",
+            "failed",
+        ),
+        check("vs", "f64", "mul equals something else", "passed"),
+    ];
+    format!(
+        r#"{{ "spec_sha256": "{hash}", "checks": [{}] }}"#,
+        checks.join(",\n")
+    )
+}
+
+#[test]
+fn implementations_are_listed_with_the_audits_check() {
+    let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
+    // Without a report: each implementation, with its doc, and what the audit does for it.
+    let doc = conventions(&spec, None);
+    for e in spec.entries.iter().filter(|e| e.implementation.is_some()) {
+        let imp = &spec.entries[e.implementation.unwrap_or_default()];
+        let item = format!(
+            "- `{}` computes `{}`: {} ",
+            e.name,
+            imp.name,
+            imp.doc.join(" ")
+        );
+        assert!(doc.contains(&item), "{item}");
+        assert!(doc.contains(&format!(
+            "| `{}` | public, computed as `{}` |",
+            e.name, imp.name
+        )));
+    }
+    assert!(doc.contains("proved exactly where both are polynomial, and tested numerically"));
+    let mul = doc
+        .lines()
+        .find(|l| l.starts_with("- `mul` computes `mul_paired`: "))
+        .unwrap_or_else(|| panic!("no mul"));
+    // Its formula, in both layouts' notation.
+    assert!(
+        mul.contains(r"\operatorname{mul\_paired}(a, b) = "),
+        "{mul}"
+    );
+    assert!(
+        !doc.contains("  - `mul as generated"),
+        "no statuses without a report"
+    );
+    // With one: the statuses of the checks of the implementation against its definition.
+    let hash = sha256_hex(spec.source.as_bytes());
+    let report = read_audit(&implementation_report(&hash), &spec).unwrap_or_else(|e| panic!("{e}"));
+    let doc = conventions(&spec, Some(&report));
+    check_tables(&doc);
+    let start = doc
+        .find("\n- `mul` computes `mul_paired`: ")
+        .unwrap_or_else(|| panic!("no mul"));
+    let lines: Vec<&str> = doc[start + 1..].lines().skip(1).take(3).collect();
+    assert_eq!(
+        lines,
+        [
+            "  - `mul as generated (mul_paired) equals its definition`: `sv`: proved (exact); \
+             `vs`: —",
+            "  - `mul as generated (mul_paired) equals its definition where the definition is \
+             finite`: `sv`: —; `vs`: passed (f64, 10009 cases, max error 0, tolerance 0)",
+            "  - `mul as generated is finite wherever its definition is`: `sv`: —; `vs`: \
+             **FAILED** (f64, 10009 cases, max error 0, tolerance 0)",
+        ]
+    );
+    // An implementation the report has no check of says so.
+    let rotate = doc
+        .find("\n- `rotate` computes `rotate_factored`: ")
+        .unwrap_or_else(|| panic!("no rotate"));
+    let next = doc[rotate + 1..].lines().nth(1).unwrap_or_default();
+    assert_eq!(
+        next,
+        "  - The audit report has no check of `rotate_factored` against the definition."
+    );
+}
+
+#[test]
+fn functions_without_a_row_have_a_section() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/examples/run/own_spec.qspec"
+    );
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let spec =
+        quatspec_core::parse_spec_bytes("own_spec.qspec", &bytes).unwrap_or_else(|e| panic!("{e}"));
+    let doc = conventions(&spec, None);
+    let start = doc
+        .find("### Functions without a row\n")
+        .unwrap_or_else(|| panic!("{doc}"));
+    let section = &doc[start..doc[start..].find("\n## ").map_or(doc.len(), |i| start + i)];
+    for name in ["midpoint", "length", "distance"] {
+        assert!(
+            section.contains(&format!("| `{name}` | public")),
+            "{name}: {section}"
+        );
+    }
+    assert!(
+        section.contains("- `length` computes `length_scaled`: "),
+        "{section}"
+    );
+    // An implementation is not a helper.
+    assert!(!doc.contains("- `length_scaled`"), "{doc}");
+}

@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use quatspec_core::layout::Layout;
-use quatspec_core::model::Spec;
+use quatspec_core::model::{Entry, Spec};
 use quatspec_core::report::{Check, Report, Scalar, Status};
 
 use super::markdown::cell;
@@ -100,7 +100,7 @@ pub(super) fn row_lines(report: &Report, row: u32) -> Vec<String> {
 }
 
 /// The statuses of `checks` in `layout`, `—` where there are none.
-pub(super) fn statuses(checks: &[&Check], layout: Layout) -> String {
+fn statuses(checks: &[&Check], layout: Layout) -> String {
     let parts: Vec<String> = checks
         .iter()
         .filter(|c| c.layout == layout)
@@ -111,6 +111,40 @@ pub(super) fn statuses(checks: &[&Check], layout: Layout) -> String {
     } else {
         parts.join("; ")
     }
+}
+
+/// The checks of the implementation `imp` of `def` against its definition (the claims the
+/// audit words `"<def> as generated .."`), as list items under the implementation's, one for
+/// each claim with its statuses in both layouts.
+pub(super) fn implementation_lines(report: &Report, def: &Entry, imp: &Entry) -> Vec<String> {
+    let prefix = format!("{} as generated ", def.name);
+    let mut claims: Vec<(&str, Vec<&Check>)> = Vec::new();
+    for c in report
+        .checks
+        .iter()
+        .filter(|c| c.name == def.name && c.claim.starts_with(&prefix))
+    {
+        match claims.iter_mut().find(|(k, _)| *k == c.claim) {
+            Some((_, v)) => v.push(c),
+            None => claims.push((&c.claim, vec![c])),
+        }
+    }
+    if claims.is_empty() {
+        return vec![format!(
+            "  - The audit report has no check of `{}` against the definition.",
+            imp.name
+        )];
+    }
+    claims
+        .iter()
+        .map(|(claim, checks)| {
+            format!(
+                "  - `{claim}`: `sv`: {}; `vs`: {}",
+                statuses(checks, Layout::Sv),
+                statuses(checks, Layout::Vs)
+            )
+        })
+        .collect()
 }
 
 /// A finding as a list item: the claim, where it is false, its counterexample and where it

@@ -291,9 +291,11 @@ impl Doc<'_> {
         self.blank();
         self.line(&format!(
             "The table for the {order} layout `{}` (`quatspec::{}::f64` and `f32`): for each \
-             row, every public function and every literal form of the spec (`table::*`, the \
-             table's formula exactly as written, kept for the audit), rendered from the spec \
-             with quaternions stored `{}` and 4x4 matrices in that order.",
+             row, the definition of every public function, as the table writes it, and every \
+             literal form of the spec (`table::*`, the table's formula exactly as written, kept \
+             for the audit), rendered from the spec with quaternions stored `{}` and 4x4 \
+             matrices in that order. Where the generated code computes a function by an \
+             implementation of its own, its row below lists it.",
             layout.name(),
             layout.name(),
             layout.describe()
@@ -353,25 +355,85 @@ impl Doc<'_> {
              costlier arm), as in the rustdoc.",
         );
         self.blank();
-        for row in rows(spec) {
-            let title = self.title(row);
-            self.line(&format!("### Row {row}: {title}"));
+        self.line(&format!(
+            "A function with an implementation (`#[implements]`) is generated from that form, \
+             chosen for speed or accuracy, not from its definition: the row lists it. The audit \
+             checks it against the definition: equal, proved exactly where both are \
+             polynomial, and tested numerically on both layouts where the definition is \
+             finite, and finite wherever the definition is{}.",
+            match self.audit {
+                None => " (the statuses: `quatspec-gen doc --audit FILE`)",
+                Some(_) => "",
+            }
+        ));
+        self.blank();
+        let rowless = spec.entries.iter().any(|e| {
+            e.row.is_none()
+                && (matches!(e.kind, EntryKind::Public | EntryKind::Literal)
+                    || !e.claims.is_empty())
+        });
+        let sections = rows(spec).into_iter().map(Some);
+        for row in sections.chain(rowless.then_some(None)) {
+            match row {
+                Some(n) => {
+                    let title = self.title(n);
+                    self.line(&format!("### Row {n}: {title}"));
+                }
+                None => self.line("### Functions without a row"),
+            }
             self.blank();
             self.functions(row);
+            self.implementations(row);
             self.claims(row);
             if let Some(a) = self.audit {
-                for l in audit::row_lines(a, row) {
+                // The audit reports an entry without a row as of row 0.
+                for l in audit::row_lines(a, row.unwrap_or(0)) {
                     self.line(&l);
                 }
             }
         }
     }
 
-    fn functions(&mut self, row: u32) {
+    /// The implementations of the row's functions: what the generated code computes, and the
+    /// audit's check that it equals the definition.
+    fn implementations(&mut self, row: Option<u32>) {
+        let spec = self.spec;
+        let mut items = Vec::new();
+        for e in spec.entries.iter().filter(|e| e.row == row) {
+            let Some(i) = e.implementation else {
+                continue;
+            };
+            let imp = &spec.entries[i];
+            let sv = eqs(&latex::definition(spec, i, Layout::Sv));
+            let vs = eqs(&latex::definition(spec, i, Layout::Vs));
+            let item = format!(
+                "- `{}` computes `{}`: {} {}",
+                e.name,
+                imp.name,
+                imp.doc.join(" "),
+                per_layout(&sv, &vs, "; ")
+            );
+            items.push(item);
+            if let Some(a) = self.audit {
+                items.extend(audit::implementation_lines(a, e, imp));
+            }
+        }
+        if items.is_empty() {
+            return;
+        }
+        self.line("Implementations (`#[implements]`), what the generated code computes:");
+        self.blank();
+        for it in items {
+            self.line(&it);
+        }
+        self.blank();
+    }
+
+    fn functions(&mut self, row: Option<u32>) {
         let spec = self.spec;
         let mut lines = Vec::new();
         for (i, e) in spec.entries.iter().enumerate() {
-            if e.row != Some(row) || !matches!(e.kind, EntryKind::Public | EntryKind::Literal) {
+            if e.row != row || !matches!(e.kind, EntryKind::Public | EntryKind::Literal) {
                 continue;
             }
             let unit: Vec<String> = e
@@ -387,7 +449,11 @@ impl Doc<'_> {
                         "literal: the table's formula as written".to_string(),
                     )
                 } else if name == e.name {
-                    (format!("`{name}`"), "public".to_string())
+                    let kind = match e.implementation {
+                        Some(i) => format!("public, computed as `{}`", spec.entries[i].name),
+                        None => "public".to_string(),
+                    };
+                    (format!("`{name}`"), kind)
                 } else {
                     let sv = latex::guard(spec, i, Layout::Sv).unwrap_or_default();
                     let vs = latex::guard(spec, i, Layout::Vs).unwrap_or_default();
@@ -414,11 +480,11 @@ impl Doc<'_> {
         self.blank();
     }
 
-    fn claims(&mut self, row: u32) {
+    fn claims(&mut self, row: Option<u32>) {
         let spec = self.spec;
         let mut items = Vec::new();
         for (i, e) in spec.entries.iter().enumerate() {
-            if e.row != Some(row) || e.claims.is_empty() {
+            if e.row != row || e.claims.is_empty() {
                 continue;
             }
             let sv = latex::claims(spec, i, Layout::Sv);
@@ -471,9 +537,7 @@ impl Doc<'_> {
             .entries
             .iter()
             .enumerate()
-            .filter(|(_, e)| {
-                e.kind == EntryKind::Helper || (e.row.is_none() && e.kind == EntryKind::Claim)
-            })
+            .filter(|(_, e)| e.kind == EntryKind::Helper)
             .map(|(i, _)| i)
             .collect();
         if helpers.is_empty() {
