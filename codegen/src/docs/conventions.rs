@@ -418,13 +418,21 @@ impl Doc<'_> {
                 items.extend(audit::implementation_lines(a, e, imp));
             }
         }
+        self.list(
+            "Implementations (`#[implements]`), what the generated code computes:",
+            &items,
+        );
+    }
+
+    /// A list under its introduction, or nothing where it is empty.
+    fn list(&mut self, intro: &str, items: &[String]) {
         if items.is_empty() {
             return;
         }
-        self.line("Implementations (`#[implements]`), what the generated code computes:");
+        self.line(intro);
         self.blank();
         for it in items {
-            self.line(&it);
+            self.line(it);
         }
         self.blank();
     }
@@ -513,22 +521,15 @@ impl Doc<'_> {
                 ));
             }
         }
-        if items.is_empty() {
-            return;
-        }
-        match self.audit {
-            None => self.line(&format!(
+        let intro = match self.audit {
+            None => format!(
                 "Claims of the spec (`#[equals]`), checked by the audit (`{}`; the statuses: \
                  `quatspec-gen doc --audit FILE`):",
                 AUDIT_COMMAND.replace(" -- --json FILE", "")
-            )),
-            Some(_) => self.line("Claims of the spec (`#[equals]`):"),
-        }
-        self.blank();
-        for it in items {
-            self.line(&it);
-        }
-        self.blank();
+            ),
+            Some(_) => "Claims of the spec (`#[equals]`):".into(),
+        };
+        self.list(&intro, &items);
     }
 
     fn helpers(&mut self) {

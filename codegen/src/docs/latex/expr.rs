@@ -286,31 +286,10 @@ impl<'a> EntryRenderer<'a> {
                     CmpOp::Eq => "=",
                     CmpOp::Ne => "\\ne",
                 };
-                R::new(
-                    format!(
-                        "{} {sym} {}",
-                        at(self.expr(a), SUM, true),
-                        at(self.expr(b), SUM, true)
-                    ),
-                    REL,
-                )
+                self.infix(a, sym, b, SUM, REL)
             }
-            TKind::And(a, b) => R::new(
-                format!(
-                    "{} \\land {}",
-                    at(self.expr(a), AND, true),
-                    at(self.expr(b), AND, true)
-                ),
-                AND,
-            ),
-            TKind::Or(a, b) => R::new(
-                format!(
-                    "{} \\lor {}",
-                    at(self.expr(a), OR, true),
-                    at(self.expr(b), OR, true)
-                ),
-                OR,
-            ),
+            TKind::And(a, b) => self.infix(a, "\\land", b, AND, AND),
+            TKind::Or(a, b) => self.infix(a, "\\lor", b, OR, OR),
             TKind::Not(a) => R::new(format!("\\lnot {}", at(self.expr(a), ATOM, false)), PROD),
             TKind::Builtin(b, args) => self.builtin(*b, args),
             TKind::Call(idx, args) => self.call(*idx, args),
@@ -392,6 +371,15 @@ impl<'a> EntryRenderer<'a> {
                 )
             }
         }
+    }
+
+    /// `a op b` at precedence `prec`, each operand at `operand` or tighter.
+    fn infix(&self, a: &TExpr, op: &str, b: &TExpr, operand: u8, prec: u8) -> R {
+        let (a, b) = (
+            at(self.expr(a), operand, true),
+            at(self.expr(b), operand, true),
+        );
+        R::new(format!("{a} {op} {b}"), prec)
     }
 
     /// The numerator or denominator of a fraction: a fraction of its own as `n/d`.
