@@ -2,11 +2,13 @@
 //!
 //! spec -> [`quatspec_core`] expansion per layout -> a plan of each body ([`plan`]) -> syn's
 //! syntax tree ([`render`], through [`ast`]) -> text with `prettyplease`. The output depends on
-//! nothing but the spec text and the generator version: no paths, no timestamps, no hash-map
-//! order, no thread count.
+//! nothing but the spec text, the generator version and, for the project's spec, the audit's
+//! committed measurements that the rustdoc quotes: no paths, no timestamps, no hash-map order,
+//! no thread count.
 //!
 //! This file is the facade (the public types) and the driver; `function.rs` assembles one
-//! function, `module.rs` a module (with `math.rs`'s `math` module), `text.rs` its text.
+//! function, `module.rs` a module (with `math.rs`'s `math` module), `text.rs` its text. The
+//! documents, the rustdoc of each function among them, are [`docs`]'s.
 
 pub mod ast;
 pub mod docs;
