@@ -39,7 +39,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Options {
         Options {
-            cases: 10_000,
+            cases: quatspec_core::accuracy::CASES,
             seed: 0x5EED,
         }
     }
