@@ -3,7 +3,7 @@
 //! Each benchmark applies one operation to 1024 independent inputs (criterion reports the time
 //! per 1024; ratios between rows of a group are what matters). `throughput_1m` runs plain loops
 //! over slices of 1,000,000 quaternions. `python3 generated/benches/ratios.py` turns the results
-//! in `target/criterion` into the ratio table of BENCHMARKS.md.
+//! in `target/criterion` into the ratio tables of BENCHMARKS.md.
 //!
 //! With `QUATSPEC_INTERLEAVED` set (to `all`, or to a comma-separated list of groups), the same
 //! contenders run without criterion, interleaved: in each of at least 12 rounds, spread over 3 s
@@ -19,7 +19,7 @@
 //! With `QUATSPEC_PROCESSES=n` as well, the interleaved measurement runs in n processes one
 //! after the other, and `target/interleaved` keeps each contender's fastest time over them: a
 //! contender's time is steady within a process but moves between processes with where the
-//! loader places the code (BENCHMARKS.md, "Machine and command").
+//! loader places the code.
 
 // `ours!` writes a one-operand tuple as `(a)`.
 #![allow(unused_parens)]

@@ -10,8 +10,7 @@ each contender's fastest time instead of criterion's median.
 
 With several directories (copies of target/interleaved from runs in separate processes), each
 contender's time is its fastest over them: a contender's time is steady within a process but
-can differ between processes (exp's vs_f32 7.4-7.6 ns in three runs and 11.0 in a fourth), and
-the host's noise only ever adds time.
+can differ between processes, and the host's noise only ever adds time.
 """
 import json
 import pathlib
