@@ -84,8 +84,8 @@ fn main() -> ExitCode {
         "libm, as in the no_std build"
     };
     println!(
-        "Float functions of the generated code: {math}. Numeric checks: {} hard and {} random \
-         cases each.",
+        "Float functions of the generated code: {math}. Each numeric check takes its hard cases \
+         ({} for a check of the spec), then {} random ones.",
         quatspec_verify::cases::Cases::SPECIAL,
         args.opts.cases
     );
