@@ -4,7 +4,7 @@
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
-use crate::code::api::{math, store, t_limits, Api, Q};
+use crate::code::api::{math, store, store_exact, t_limits, Api, Q};
 use crate::code::error_model::{
     dist, eta, exactly, finite, gamma, neg, nmax, nmin, norm, norm_minus, overflows_within,
     pow2_scale, relative_dist, Compared, Dd, EPS64,
@@ -145,7 +145,8 @@ fn pow_error(t: f64, eps: f64) -> f64 {
 }
 
 /// pow(q, 0) = identity(), exactly: powf(x, 0) = 1, cos(0) = 1 and sin(0) = 0 in every
-/// branch, so nothing is rounded.
+/// branch, so nothing is rounded. The identity is the constant (1, 0) in storage order, not
+/// the module's `identity`, which has a check of its own.
 fn pow_zero<A: Api>() -> Def<(Q,)> {
     Def {
         id: "pow_zero",
@@ -157,7 +158,7 @@ fn pow_zero<A: Api>() -> Def<(Q,)> {
         inputs: nonzero_one::<A>,
         eval: |&(q,)| {
             let out = A::pow(q, 0.0);
-            let id = A::identity();
+            let id = store_exact::<A>([1.0, 0.0, 0.0, 0.0]);
             Some(exactly(&out, &id))
         },
     }
