@@ -67,11 +67,12 @@ pub(super) fn motion_inputs<A: Api>() -> Inputs<(Q, V, f64)> {
 }
 
 /// (q0, ω, t) inputs whose rotation vector ωt is at most 20 long (the range of
-/// from_rotation_vector's reference check): q0 nonzero of 10⁻³..10³, ω along random axes.
+/// from_rotation_vector's reference check): q0 nonzero of 10⁻³..10³, ω along random axes; the
+/// hard ω are those of [`vec_s`] up to |ω| = √5, with |t| ≤ 1.5.
 pub(super) fn rotation_motion_inputs<A: Api>() -> Inputs<(Q, V, f64)> {
     let hard = triples(
         &nonzero_s::<A>(),
-        &vec_s::<A>()[..5],
+        &vec_s::<A>()[..4],
         &scalars_s::<A>(&[0.0, 1.0, -1.5, 1e-9]),
     );
     let random = (

@@ -101,7 +101,11 @@ fn rotation_vector_reference<A: Api>() -> Def<(V,)> {
                 |phi| up to 20 and tiny; tol (9.2 + 1.8|phi|)(u + u₆₄)",
         params: &["phi"],
         inputs: || {
-            let mut hard: Vec<(V,)> = hard_vec().into_iter().map(|v| (round3::<A>(v),)).collect();
+            let mut hard: Vec<(V,)> = hard_vec()
+                .into_iter()
+                .filter(|v| norm(v) <= 20.0)
+                .map(|v| (round3::<A>(v),))
+                .collect();
             let tiny = [1e-30, -2e-30, 1e-31];
             hard.extend(
                 [[PI, 0.0, 0.0], [0.0, 2.0 * PI, 0.0], [2.0, 0.0, 0.0], tiny]

@@ -26,11 +26,13 @@ pub(super) fn motion_reference<A: Api>(q0: &Q, omega: &V, t: f64) -> Q {
     store_exact::<A>(std::array::from_fn(|i| p[i].value()))
 }
 
-/// The error of [`motion_reference`] relative to |q0|: the half angle x is off by 2u₆₄ x (|ω|
-/// and its product by t), cos and sin by 1 ulp each, the direction ω/|ω| by 2u₆₄: the factor is
-/// within √2 (4 + 2x)u₆₄ ≤ (6 + 3x)u₆₄ of r(x), and the product adds [`DD_REFERENCE_ERROR`].
+/// The error of [`motion_reference`] relative to |q0|: |ω| is within 1.5u₆₄ (the double-double
+/// sum of squares rounded, then its square root), so the half angle x = (½|ω|)|t| within
+/// 2.5u₆₄ x; cos and sin add 1 ulp (2u₆₄) each, the direction ω/|ω| 3.5u₆₄ (|ω|, the quotient
+/// and the product): the factor is within √2 (5.5 + 2.5x)u₆₄ ≤ (8 + 3.6x)u₆₄ of r(x), and the
+/// product adds [`DD_REFERENCE_ERROR`].
 pub(super) fn motion_reference_error(x: f64) -> f64 {
-    (6.0 + 3.0 * x) * U64 + DD_REFERENCE_ERROR
+    (8.0 + 3.6 * x) * U64 + DD_REFERENCE_ERROR
 }
 
 /// integrate's error relative to |q0| at the half angle x = |ω||t|/2: the factor is within R
@@ -51,7 +53,7 @@ fn integrate_reference<A: Api>() -> Def<(Q, V, f64)> {
         name: "integrate",
         claim: "integrate(q0, ω, t) = (cos x, sin x ω/|ω|) ⊗ q0, x = |ωt|/2 (f64 factor, \
                 double-double product), relative to |q0|, |ωt| up to 20; \
-                tol 8.5u + 3.5u·x + 2γ(4) + (6 + 3x)u₆₄ + 2ε₆₄",
+                tol 8.5u + 5.5u·x + 2γ(4) + (8 + 3.6x)u₆₄ + 2ε₆₄",
         params: &["q0", "omega", "t"],
         inputs: rotation_motion_inputs::<A>,
         eval: |&(q0, omega, t)| {
@@ -85,9 +87,11 @@ pub(super) fn rotation_factor_deviation(eps: f64) -> f64 {
     8.5 * eps / 2.0
 }
 
-/// The relative error 3.5u of the computed half angle x = ½ h|ω|.
+/// The relative error of the computed half angle x = ½ h|ω|: 3.5u where |ω|² is in the safe
+/// range (n̂ to 2.5u, the product by h u); 5.5u where ω is scaled first (n̂ to 4.5u,
+/// [`rotation_factor_deviation`]). 5.5u covers both.
 pub(super) fn half_angle_relative_error(eps: f64) -> f64 {
-    3.5 * eps / 2.0
+    5.5 * eps / 2.0
 }
 
 /// |integrate(q0, ω, t)| = |q0|: integrate is the Hamilton product r ⊗ q0 with

@@ -7,8 +7,8 @@ use crate::code::inputs::{fd_inputs, motion_inputs, rotation_motion_inputs};
 use crate::code::runner::{Def, Suite};
 
 use super::integral::{
-    finite_difference, half_angle_relative_error, integrate_error, motion_reference,
-    motion_reference_error, rotation_factor_deviation,
+    finite_difference, half_angle_relative_error, motion_reference, motion_reference_error,
+    rotation_factor_deviation,
 };
 
 /// The row's checks, in the report's order.
@@ -111,19 +111,33 @@ fn step_equals_integrate<A: Api>() -> Def<(Q, V, f64)> {
 }
 
 /// The tolerance of [`step_equals_integrate`] at the half angle x, componentwise relative to |q|.
+///
+/// Where |hω| is in (2, 4], step takes its series arm (‖hω‖²/16 ≤ 1) and integrate its sincos
+/// arm (‖hω‖²/4 > 1): the angles are then computed apart, step's from |hω|² (2.5u relative)
+/// and integrate's from n̂ ([`half_angle_relative_error`]), so they differ by up to 8u·x
+/// more. Elsewhere both arms take the same angle: step's quarter angle is exactly half of
+/// integrate's (the series at |hω| ≤ 2, or n̂ beyond 4). The window is taken a little wider,
+/// since which arm the code takes is decided on rounded values.
 fn step_integrate_tolerance(x: f64, eps: f64) -> f64 {
     let u = eps / 2.0;
     let m = step_delta_bound(x, eps);
+    let apart = if (0.95..=2.05).contains(&x) {
+        8.0 * u * x
+    } else {
+        0.0
+    };
     15.1 * u
+        + apart
         + gamma(4.0, eps) * (1.0 + rotation_factor_deviation(eps))
         + gamma(3.0, eps) * m
         + u * (1.0 + step_factor_deviation(m, eps))
 }
 
 /// step(q, ω, h) = (cos x, sin x ω/|ω|) ⊗ q, x = |ωh|/2, against the reference of integrate
-/// (row 14), distance relative to |q|, |ωh| up to 20. By the triangle inequality through
-/// integrate: within [`step_integrate_tolerance`] of it in each component (twice that in norm,
-/// over four components), and integrate within its own error of the reference.
+/// (row 14), distance relative to |q|, |ωh| up to 20: step's factor within
+/// [`STEP_FACTOR_ERROR`]u of r(x̂), x̂ within ρx of x ([`half_angle_relative_error`]), and its
+/// last stage's rounding [`step_rounding`] (the bound `step_derivative` takes for one
+/// evaluation), with the reference's own error.
 fn step_reference<A: Api>() -> Def<(Q, V, f64)> {
     Def {
         id: "step_reference",
@@ -131,16 +145,19 @@ fn step_reference<A: Api>() -> Def<(Q, V, f64)> {
         row: 12,
         name: "step",
         claim: "step(q, ω, h) = (cos x, sin x ω/|ω|) ⊗ q, x = |ωh|/2 (f64 factor, \
-                double-double product), relative to |q|, |ωh| up to 20; tol twice that of \
-                step = integrate, plus integrate's against the same reference",
+                double-double product), relative to |q|, |ωh| up to 20; \
+                tol 16u + 5.5u·x + 2γ(3)m + u + (8 + 3.6x)u₆₄ + 2ε₆₄",
         params: &["q", "omega", "h"],
         inputs: rotation_motion_inputs::<A>,
         eval: |&(q, omega, h)| {
             let want = motion_reference::<A>(&q, &omega, h);
             let got = A::step(q, omega, h);
             let x = 0.5 * norm(&omega) * h.abs();
-            let tol = 2.0 * step_integrate_tolerance(x, A::EPS)
-                + integrate_error(x, A::EPS)
+            let u = A::EPS / 2.0;
+            let m = step_delta_bound(x, A::EPS);
+            let tol = STEP_FACTOR_ERROR * u
+                + half_angle_relative_error(A::EPS) * x
+                + step_rounding(m, A::EPS)
                 + motion_reference_error(x);
             Some(Compared::new(
                 dist(&got, &want) / norm(&q),
