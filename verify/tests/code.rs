@@ -85,14 +85,28 @@ fn the_checks_are_deterministic() {
     assert_eq!(a, b);
 }
 
-/// `sv::f64` with some functions replaced by the table's literal formulas, which divide by zero
-/// at the identity, at half turns or at ω = 0, and others by plausible bugs (another layout's
-/// identity, the JPL order of the derivative's product, a sign), and with `JPL` the product
-/// itself in JPL's order (a ⊗ b with the cross product's sign flipped): the checks must catch
-/// each.
-struct Mutant<const JPL: bool>;
+/// `sv::f64` with some functions replaced (`LITERAL`) by the table's literal formulas, which
+/// divide by zero at the identity, at half turns or at ω = 0, and others by plausible bugs
+/// (another layout's identity, the JPL order of the derivative's product, a sign); with `JPL`
+/// the product itself in JPL's order as well (a ⊗ b with the cross product's sign flipped);
+/// with `ULPS` the generated functions with errors of a few ulp more than their checks allow
+/// (8ε to 256ε relative). The checks must catch each.
+struct Mutant<const KIND: u8>;
 
-impl<const JPL: bool> Api for Mutant<JPL> {
+const LITERAL: u8 = 0;
+const JPL: u8 = 1;
+const ULPS: u8 = 2;
+
+/// `v` with every component off by `k` ε, relative, in a [`Mutant`] of kind `ULPS`.
+fn off<const N: usize>(kind: u8, v: [f64; N], k: f64) -> [f64; N] {
+    if kind == ULPS {
+        v.map(|x| x * (1.0 + k * f64::EPSILON))
+    } else {
+        v
+    }
+}
+
+impl<const KIND: u8> Api for Mutant<KIND> {
     const SCALAR: Scalar = Scalar::F64;
     const LAYOUT: Layout = Layout::Sv;
     const EPS: f64 = f64::EPSILON;
@@ -101,20 +115,26 @@ impl<const JPL: bool> Api for Mutant<JPL> {
     }
     fn identity() -> Q {
         // The vs layout's identity, stored in an sv module.
-        [0.0, 0.0, 0.0, 1.0]
+        if KIND == ULPS {
+            SvF64::identity()
+        } else {
+            [0.0, 0.0, 0.0, 1.0]
+        }
     }
     fn dot(a: Q, b: Q) -> f64 {
         // The scalar term with the wrong sign (a Minkowski product).
-        SvF64::dot(a, b) - 2.0 * a[0] * b[0]
+        match KIND {
+            ULPS => off(KIND, [SvF64::dot(a, b)], 8.0)[0],
+            _ => SvF64::dot(a, b) - 2.0 * a[0] * b[0],
+        }
     }
     fn inverse(q: Q) -> Q {
         SvF64::inverse(q)
     }
     fn mul(a: Q, b: Q) -> Q {
-        if JPL {
-            SvF64::mul(b, a)
-        } else {
-            SvF64::mul(a, b)
+        match KIND {
+            JPL => SvF64::mul(b, a),
+            _ => off(KIND, SvF64::mul(a, b), 16.0),
         }
     }
     fn left_matrix(a: Q) -> [[f64; 4]; 4] {
@@ -139,7 +159,10 @@ impl<const JPL: bool> Api for Mutant<JPL> {
         SvF64::try_inverse(q)
     }
     fn from_rotation_vector(phi: V) -> Q {
-        quatspec::sv::f64::table::from_rotation_vector_as_written(phi)
+        match KIND {
+            ULPS => off(KIND, SvF64::from_rotation_vector(phi), 64.0),
+            _ => quatspec::sv::f64::table::from_rotation_vector_as_written(phi),
+        }
     }
     fn to_rotation_vector(q: Q) -> V {
         SvF64::to_rotation_vector(q)
@@ -156,7 +179,10 @@ impl<const JPL: bool> Api for Mutant<JPL> {
     fn unit_inverse(q: Q) -> Q {
         // -q*: the same rotation, but not the conjugate the function promises.
         let c = SvF64::unit_inverse(q);
-        [-c[0], -c[1], -c[2], -c[3]]
+        match KIND {
+            ULPS => c,
+            _ => [-c[0], -c[1], -c[2], -c[3]],
+        }
     }
     fn cross(a: Q, b: Q) -> Q {
         SvF64::cross(a, b)
@@ -171,11 +197,17 @@ impl<const JPL: bool> Api for Mutant<JPL> {
         SvF64::to_rotation_matrix(q)
     }
     fn from_rotation_matrix(m: [[f64; 3]; 3]) -> Q {
-        quatspec::sv::f64::table::from_rotation_matrix_as_written(m)
+        match KIND {
+            ULPS => SvF64::from_rotation_matrix(m),
+            _ => quatspec::sv::f64::table::from_rotation_matrix_as_written(m),
+        }
     }
     fn derivative(q: Q, omega: V) -> Q {
         // ½ q ⊗ (0, ω): ω in the body frame, the other convention.
-        SvF64::mul(q, [0.0, omega[0], omega[1], omega[2]]).map(|x| 0.5 * x)
+        match KIND {
+            ULPS => off(KIND, SvF64::derivative(q, omega), 16.0),
+            _ => SvF64::mul(q, [0.0, omega[0], omega[1], omega[2]]).map(|x| 0.5 * x),
+        }
     }
     fn omega_matrix(omega: V) -> [[f64; 4]; 4] {
         SvF64::omega_matrix(omega)
@@ -184,13 +216,19 @@ impl<const JPL: bool> Api for Mutant<JPL> {
         SvF64::angular_velocity(q, q_dot)
     }
     fn step(q: Q, omega: V, h: f64) -> Q {
-        quatspec::sv::f64::table::step_as_written(q, omega, h)
+        match KIND {
+            ULPS => off(KIND, SvF64::step(q, omega, h), 256.0),
+            _ => quatspec::sv::f64::table::step_as_written(q, omega, h),
+        }
     }
     fn integrate(q0: Q, omega: V, t: f64) -> Q {
-        SvF64::integrate(q0, omega, t)
+        off(KIND, SvF64::integrate(q0, omega, t), 256.0)
     }
     fn pow(q: Q, t: f64) -> Q {
-        quatspec::sv::f64::table::pow_as_written(q, t)
+        match KIND {
+            ULPS => SvF64::pow(q, t),
+            _ => quatspec::sv::f64::table::pow_as_written(q, t),
+        }
     }
     fn exp(q: Q) -> Q {
         SvF64::exp(q)
@@ -199,7 +237,10 @@ impl<const JPL: bool> Api for Mutant<JPL> {
         SvF64::log(q)
     }
     fn slerp(q1: Q, q2: Q, lambda: f64) -> Q {
-        quatspec::sv::f64::table::slerp_as_written(q1, q2, lambda)
+        match KIND {
+            ULPS => SvF64::slerp(q1, q2, lambda),
+            _ => quatspec::sv::f64::table::slerp_as_written(q1, q2, lambda),
+        }
     }
     fn slerp_shortest(q1: Q, q2: Q, lambda: f64) -> Q {
         SvF64::slerp_shortest(q1, q2, lambda)
@@ -208,7 +249,7 @@ impl<const JPL: bool> Api for Mutant<JPL> {
 
 #[test]
 fn the_checks_catch_the_tables_literal_formulas_and_plausible_bugs() {
-    let checks = code::checks_of::<Mutant<false>>(&options(200));
+    let checks = code::checks_of::<Mutant<LITERAL>>(&options(200));
     let failed = |name: &str, claim_start: &str| {
         checks.iter().any(|c| {
             c.name == name
@@ -243,7 +284,7 @@ fn the_checks_catch_the_tables_literal_formulas_and_plausible_bugs() {
     assert!(failed("unit_inverse", "unit_inverse(q) is (s, -v)"));
     assert!(failed("derivative", "derivative(q, ω) = ½ (0, ω) ⊗ q"));
     // The product in the other order (JPL's), found against its definition.
-    let jpl = code::checks_of::<Mutant<true>>(&options(200));
+    let jpl = code::checks_of::<Mutant<JPL>>(&options(200));
     assert!(jpl.iter().any(|c| c.name == "mul"
         && c.claim.starts_with("mul(a, b) = a ⊗ b")
         && c.status == Status::Failed));
@@ -254,6 +295,28 @@ fn the_checks_catch_the_tables_literal_formulas_and_plausible_bugs() {
         .collect();
     assert!(!kept.is_empty());
     for c in kept {
+        assert_eq!(c.status, Status::Passed, "{}", c.claim);
+    }
+    // Errors of a few ulp more than the bounds allow, found against the references.
+    let ulps = code::checks_of::<Mutant<ULPS>>(&options(200));
+    for (name, claim) in [
+        ("dot", "dot(a, b) = s₀ s₁ + v₀ᵀ v₁"),
+        ("mul", "mul(a, b) = a ⊗ b"),
+        ("derivative", "derivative(q, ω) = ½ (0, ω) ⊗ q"),
+        ("from_rotation_vector", "from_rotation_vector(phi) = (cos"),
+        ("step", "step(q, ω, h) = (cos x"),
+        ("integrate", "integrate(q0, ω, t) = (cos x"),
+    ] {
+        let c = ulps
+            .iter()
+            .find(|c| c.name == name && c.claim.starts_with(claim));
+        assert_eq!(c.map(|c| c.status), Some(Status::Failed), "{name}: {claim}");
+    }
+    // Where nothing is off, the checks of the same run pass.
+    for c in ulps
+        .iter()
+        .filter(|c| ["rotate", "normalize", "norm"].contains(&c.name.as_str()))
+    {
         assert_eq!(c.status, Status::Passed, "{}", c.claim);
     }
     // A counterexample shows the inputs in storage order and both sides.
