@@ -261,13 +261,16 @@ fn of_table(entries: &mut [Entry], effective: &[usize]) {
             .any(|c| expr(c, entries, effective, memo))
     }
     let mut memo = vec![0u8; entries.len()];
+    // A claim is checked against the generated function, so its entry's part is that of the
+    // body the function computes: the implementation where there is one.
     let marks: Vec<(bool, Vec<bool>)> = (0..entries.len())
         .map(|i| {
             let own = entry(i, entries, effective, &mut memo);
+            let generated = entry(effective[i], entries, effective, &mut memo);
             let claims = entries[i]
                 .claims
                 .iter()
-                .map(|c| own || expr(&c.expr, entries, effective, &mut memo))
+                .map(|c| generated || expr(&c.expr, entries, effective, &mut memo))
                 .collect();
             (own, claims)
         })

@@ -67,7 +67,7 @@ fn claim_checks(spec: &Spec, idx: usize, claim: &Claim, opts: &Options, out: &mu
 /// The generated function of public entry `def`, which computes its implementation `imp`,
 /// equals its definition wherever the definition is finite, and is finite wherever the
 /// definition is: promises of the generated code (of the table, should the definition reach a
-/// literal form). Exact where the proof is conclusive (the polynomial forms), numeric on both
+/// literal form: then it is the definition that may be wrong). Exact where the proof is conclusive (the polynomial forms), numeric on both
 /// layouts everywhere.
 fn implementation_checks(
     spec: &Spec,
@@ -77,7 +77,7 @@ fn implementation_checks(
     out: &mut Vec<Check>,
 ) {
     let (d, i) = (&spec.entries[def], &spec.entries[imp]);
-    let table = d.of_table || i.of_table;
+    let table = d.of_table;
     for layout in Layout::ALL {
         let definition = expand_body(spec, def, layout);
         let generated = expand_body(spec, imp, layout);
