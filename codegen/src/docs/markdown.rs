@@ -33,21 +33,46 @@ pub(crate) fn escape_doc(lines: &[String]) -> Vec<String> {
     let mut out = Vec::new();
     // The lines of the paragraph so far: code spans do not run past its end.
     let mut paragraph: Vec<&str> = Vec::new();
-    let mut fenced = false;
+    // The fence that opened the code block we are in: its character and length.
+    let mut fenced: Option<(char, usize)> = None;
     for line in lines {
-        let fence = ["```", "~~~"]
-            .iter()
-            .any(|f| line.trim_start().starts_with(f));
-        if fenced || fence || line.trim().is_empty() {
+        let fence = fence_of(line);
+        let code = match (fenced, fence) {
+            // A fence closes the block it opened: the same character, at least as many.
+            (Some((c, n)), Some((d, m))) if c == d && m >= n => {
+                fenced = None;
+                true
+            }
+            (Some(_), _) => true,
+            (None, Some(f)) => {
+                fenced = Some(f);
+                true
+            }
+            // An indented code block: four spaces, not within a paragraph.
+            (None, None) => paragraph.is_empty() && line.starts_with("    "),
+        };
+        if code || line.trim().is_empty() {
             flush(&mut paragraph, &mut out);
             out.push(line.clone());
-            fenced ^= fence;
         } else {
             paragraph.push(line);
         }
     }
     flush(&mut paragraph, &mut out);
     out
+}
+
+/// The fence a line is (at most three spaces, then three or more backticks or tildes): its
+/// character and length.
+fn fence_of(line: &str) -> Option<(char, usize)> {
+    let rest = line
+        .strip_prefix("   ")
+        .or_else(|| line.strip_prefix("  "))
+        .or_else(|| line.strip_prefix(' '))
+        .unwrap_or(line);
+    let c = rest.chars().next().filter(|c| *c == '`' || *c == '~')?;
+    let n = rest.chars().take_while(|&d| d == c).count();
+    (n >= 3).then_some((c, n))
 }
 
 /// The lines of `paragraph`, escaped, onto `out`.
@@ -152,5 +177,26 @@ mod tests {
         assert!(esc(&[]).is_empty());
         // A backtick does not open a span past the end of its paragraph.
         assert_eq!(esc(&["a `", "", "[b] `"]), ["a `", "", "\\[b\\] `"]);
+    }
+
+    #[test]
+    fn a_fence_closes_only_the_block_it_opened() {
+        // A `~~~` block is not closed by backticks, nor a four-backtick block by three.
+        assert_eq!(
+            esc(&["~~~", "[a]", "```", "[b]", "~~~", "[c]"]),
+            ["~~~", "[a]", "```", "[b]", "~~~", "\\[c\\]"]
+        );
+        assert_eq!(
+            esc(&["````", "```", "[a]", "````", "[b]"]),
+            ["````", "```", "[a]", "````", "\\[b\\]"]
+        );
+    }
+
+    #[test]
+    fn an_indented_code_block_is_left_alone_but_not_a_paragraphs_indented_line() {
+        assert_eq!(
+            esc(&["[a]", "    [b]", "", "    [c] *d*", "[e]"]),
+            ["\\[a\\]", "    \\[b\\]", "", "    [c] *d*", "\\[e\\]"]
+        );
     }
 }
