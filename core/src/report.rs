@@ -26,6 +26,9 @@ pub enum Status {
     Failed,
     /// A statement of the table is false on some inputs.
     Finding,
+    /// The implementation under audit lacks a function the check calls.
+    #[serde(rename = "not_applicable")]
+    NotApplicable,
 }
 
 impl Status {
@@ -36,6 +39,7 @@ impl Status {
             Status::Passed => "passed",
             Status::Failed => "failed",
             Status::Finding => "finding",
+            Status::NotApplicable => "not applicable",
         }
     }
 }
@@ -56,6 +60,23 @@ impl Scalar {
             Scalar::Exact => "exact",
             Scalar::F64 => "f64",
             Scalar::F32 => "f32",
+        }
+    }
+
+    /// The type's machine epsilon (0 for exact arithmetic).
+    pub const fn epsilon(self) -> f64 {
+        match self {
+            Scalar::Exact => 0.0,
+            Scalar::F64 => f64::EPSILON,
+            Scalar::F32 => f32::EPSILON as f64,
+        }
+    }
+
+    /// `x` rounded to the nearest value of the type.
+    pub fn round(self, x: f64) -> f64 {
+        match self {
+            Scalar::Exact | Scalar::F64 => x,
+            Scalar::F32 => x as f32 as f64,
         }
     }
 }
@@ -125,6 +146,9 @@ pub struct Check {
     /// For a finding: the restriction of the inputs under which the statement does hold.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub holds_when: Option<String>,
+    /// For a check that is not applicable: the functions the implementation does not have.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub missing: Vec<String>,
 }
 
 /// The report of one run of the audit.
@@ -132,7 +156,106 @@ pub struct Check {
 pub struct Report {
     /// The sha256 of the spec text audited.
     pub spec_sha256: String,
+    /// The implementation audited, where it is not the generated code (`--impl`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub implementation: Option<String>,
+    /// The conventions the implementation showed, where it is not the generated code.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convention: Option<Convention>,
     pub checks: Vec<Check>,
+}
+
+/// The conventions of a quaternion implementation as probes of its functions show them; `None`
+/// (JSON `null`) for what its functions cannot show.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Convention {
+    /// Where identity() puts the 1: first (`sv`) or last (`vs`).
+    #[serde(with = "option_layout")]
+    pub layout: Option<Layout>,
+    /// i ⊗ j = k (`hamilton`) or -k (`jpl`).
+    pub product: Option<Product>,
+    /// The quarter turn (cos π/4, 0, 0, sin π/4) takes e_x to e_y (`active`) or to -e_y
+    /// (`passive`).
+    pub rotation: Option<Sense>,
+    /// The frame of ω in derivative(q, ω): for an active rotation, r = rotate(q, p) changes by
+    /// ω × r (`fixed`) or by rotate(q, ω × p) (`body`); for a passive one, by -rotate(q, ω × p)
+    /// (`fixed`) or by -ω × r (`body`).
+    pub omega_frame: Option<Frame>,
+    /// to_rotation_matrix(q) gives rotate(q, p) as m p with p a column (`column`) or a row
+    /// (`row`).
+    pub matrix: Option<MatrixSide>,
+}
+
+/// The product convention of [`Convention`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Product {
+    Hamilton,
+    Jpl,
+}
+
+impl Product {
+    /// The name in the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Product::Hamilton => "hamilton",
+            Product::Jpl => "jpl",
+        }
+    }
+}
+
+/// The sense of rotation of [`Convention`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sense {
+    Active,
+    Passive,
+}
+
+impl Sense {
+    /// The name in the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sense::Active => "active",
+            Sense::Passive => "passive",
+        }
+    }
+}
+
+/// The frame of ω of [`Convention`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    Fixed,
+    Body,
+}
+
+impl Frame {
+    /// The name in the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Frame::Fixed => "fixed",
+            Frame::Body => "body",
+        }
+    }
+}
+
+/// How a rotation matrix of [`Convention`] acts on a vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MatrixSide {
+    Column,
+    Row,
+}
+
+impl MatrixSide {
+    /// The name in the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            MatrixSide::Column => "column",
+            MatrixSide::Row => "row",
+        }
+    }
 }
 
 impl Report {
@@ -352,6 +475,29 @@ pub(crate) mod layout_name {
     }
 }
 
+/// `#[serde(with)]` for an optional [`Layout`]: its name, or `null`.
+mod option_layout {
+    use super::*;
+
+    pub fn serialize<S: Serializer>(l: &Option<Layout>, s: S) -> Result<S::Ok, S::Error> {
+        match l {
+            Some(l) => s.serialize_str(l.name()),
+            None => s.serialize_none(),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Layout>, D::Error> {
+        match Option::<String>::deserialize(d)? {
+            None => Ok(None),
+            Some(name) => Layout::ALL
+                .into_iter()
+                .find(|l| l.name() == name)
+                .map(Some)
+                .ok_or_else(|| de::Error::unknown_variant(&name, &["sv", "vs"])),
+        }
+    }
+}
+
 /// `#[serde(with)]` for a [`Type`], by its name in the spec (`Quat`, `Vec3`, ...).
 mod type_name {
     use super::*;
@@ -397,6 +543,7 @@ mod tests {
                 rhs: vec![0.0, 1.0, f64::INFINITY, -2.5],
             }),
             holds_when: Some("s > 0".into()),
+            missing: Vec::new(),
         }
     }
 
@@ -407,6 +554,8 @@ mod tests {
         passed.max_error = 0.0;
         Report {
             spec_sha256: "ae6c".into(),
+            implementation: None,
+            convention: None,
             checks: vec![check(Status::Finding), passed, check(Status::Failed)],
         }
     }
@@ -484,6 +633,8 @@ mod tests {
         assert!(!lines[4].contains("counterexample"), "{}", lines[4]);
         let empty = Report {
             spec_sha256: String::new(),
+            implementation: None,
+            convention: None,
             checks: Vec::new(),
         };
         assert_eq!(
