@@ -199,5 +199,6 @@ fn exact_check(
         tolerance: 0.0,
         counterexample: None,
         holds_when: None,
+        missing: Vec::new(),
     })
 }

@@ -62,6 +62,7 @@ pub fn layout_proofs(spec: &Spec) -> Vec<Check> {
             tolerance: 0.0,
             counterexample: None,
             holds_when: None,
+            missing: Vec::new(),
         });
     }
     out

@@ -70,6 +70,8 @@ fn main() -> ExitCode {
     let start = std::time::Instant::now();
     let report = Report {
         spec_sha256: quatspec_core::sha256::sha256_hex(spec.source.as_bytes()),
+        implementation: None,
+        convention: None,
         checks: quatspec_verify::audit(&spec, &args.opts),
     };
     let checks = &report.checks;

@@ -182,6 +182,7 @@ impl Comparison<'_> {
             holds_when: (status == Status::Finding)
                 .then(|| holds_when(self, opts))
                 .flatten(),
+            missing: Vec::new(),
         }
     }
 }

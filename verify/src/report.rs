@@ -10,13 +10,13 @@ pub fn table(checks: &[Check]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:>3}  {:<6} {:<6} {:<8} {:>6} {:>6} {:>10} {:>10}  check",
+        "{:>3}  {:<6} {:<6} {:<14} {:>6} {:>6} {:>10} {:>10}  check",
         "row", "layout", "scalar", "status", "cases", "undef", "max error", "tolerance"
     );
     for c in checks {
         let _ = writeln!(
             s,
-            "{:>3}  {:<6} {:<6} {:<8} {:>6} {:>6} {:>10.3e} {:>10.3e}  {}",
+            "{:>3}  {:<6} {:<6} {:<14} {:>6} {:>6} {:>10.3e} {:>10.3e}  {}",
             c.row,
             c.layout.name(),
             c.scalar.name(),

@@ -64,6 +64,7 @@ fn only_passed_checks_of_the_code_count() {
         tolerance: 1.0,
         counterexample: None,
         holds_when: None,
+        missing: Vec::new(),
     };
     let eps = f64::from(f32::EPSILON);
     let a = Accuracy::of(&[

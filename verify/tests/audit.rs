@@ -137,6 +137,8 @@ fn the_tables_false_statements_are_found() {
 fn the_json_report_reads_back_and_tells_findings_from_failures() {
     let report = Report {
         spec_sha256: "ae6c".into(),
+        implementation: None,
+        convention: None,
         checks: run(),
     };
     let text = report.to_json();

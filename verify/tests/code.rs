@@ -107,12 +107,9 @@ fn off<const N: usize>(kind: u8, v: [f64; N], k: f64) -> [f64; N] {
 }
 
 impl<const KIND: u8> Api for Mutant<KIND> {
+    const NAME: &'static str = "a mutant of sv::f64";
     const SCALAR: Scalar = Scalar::F64;
     const LAYOUT: Layout = Layout::Sv;
-    const EPS: f64 = f64::EPSILON;
-    fn round(x: f64) -> f64 {
-        x
-    }
     fn identity() -> Q {
         // The vs layout's identity, stored in an sv module.
         if KIND == ULPS {
@@ -328,6 +325,90 @@ fn the_checks_catch_the_tables_literal_formulas_and_plausible_bugs() {
     assert_eq!(c.inputs.len(), 1);
     assert_eq!(c.inputs[0].values.len(), 4);
     assert_eq!((c.lhs.len(), c.rhs.len()), (4, 4));
+}
+
+/// An implementation with only a product (and the identity): every check that needs more is
+/// not applicable, naming what it lacks, and the product's own checks run.
+struct OnlyMul;
+
+impl Api for OnlyMul {
+    const NAME: &'static str = "only mul";
+    const SCALAR: Scalar = Scalar::F64;
+    const LAYOUT: Layout = Layout::Sv;
+    fn identity() -> Q {
+        SvF64::identity()
+    }
+    fn mul(a: Q, b: Q) -> Q {
+        SvF64::mul(a, b)
+    }
+}
+
+#[test]
+fn a_function_left_out_makes_its_checks_not_applicable_never_passed() {
+    let checks = code::checks_of::<OnlyMul>(&options(100));
+    let mul_ref = checks
+        .iter()
+        .find(|c| c.claim.starts_with("mul(a, b) = a ⊗ b"))
+        .expect("the product's reference check");
+    assert_eq!(mul_ref.status, Status::Passed);
+    for c in &checks {
+        if c.status == Status::NotApplicable {
+            assert!(!c.missing.is_empty(), "{}", c.claim);
+            assert!(!c.missing.iter().any(|m| m == "mul" || m == "identity"));
+        }
+    }
+    let step = checks
+        .iter()
+        .find(|c| c.name == "step")
+        .expect("a step check");
+    assert_eq!(step.status, Status::NotApplicable);
+    assert!(
+        step.missing.iter().any(|m| m == "step"),
+        "{:?}",
+        step.missing
+    );
+    let na = checks
+        .iter()
+        .filter(|c| c.status == Status::NotApplicable)
+        .count();
+    assert!(na > 40, "{na} not applicable");
+}
+
+/// An implementation whose product panics on some inputs (as nalgebra's `slerp` does at an
+/// ambiguous pair): the case fails with its counterexample, and the audit goes on.
+struct Panics;
+
+impl Api for Panics {
+    const NAME: &'static str = "panics";
+    const SCALAR: Scalar = Scalar::F64;
+    const LAYOUT: Layout = Layout::Sv;
+    fn identity() -> Q {
+        SvF64::identity()
+    }
+    fn mul(a: Q, b: Q) -> Q {
+        assert!(a[0] <= 0.5, "no product for s > 0.5");
+        SvF64::mul(a, b)
+    }
+    fn rotate(q: Q, p: V) -> V {
+        SvF64::rotate(q, p)
+    }
+}
+
+#[test]
+fn a_panic_of_the_implementation_fails_its_case() {
+    let checks = code::checks_of::<Panics>(&options(100));
+    let mul = checks
+        .iter()
+        .find(|c| c.claim.starts_with("mul(a, b) = a ⊗ b"))
+        .expect("the product's reference check");
+    assert_eq!(mul.status, Status::Failed);
+    let x = mul.counterexample.as_ref().expect("a counterexample");
+    assert!(x.inputs[0].values[0] > 0.5, "{x:?}");
+    let rotate = checks
+        .iter()
+        .find(|c| c.claim.starts_with("rotate(q, p) = q ⊗ (0, p) ⊗ q*"))
+        .expect("the rotation's reference check");
+    assert_eq!(rotate.status, Status::Passed);
 }
 
 fn module() -> impl Strategy<Value = Module> {

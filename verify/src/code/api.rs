@@ -1,6 +1,8 @@
 //! The generated modules behind one interface: [`Api`], its four implementations, and the
 //! layout and range of each module's scalar type.
 
+use std::cell::RefCell;
+
 use quatspec_core::Layout;
 
 use crate::Scalar;
@@ -11,9 +13,57 @@ pub type Q = [f64; 4];
 /// A 3-vector.
 pub type V = [f64; 3];
 
-pub(super) type M3 = [[f64; 3]; 3];
+/// A 3x3 matrix, row-major, acting on column vectors.
+pub type M3 = [[f64; 3]; 3];
 
-pub(super) type M4 = [[f64; 4]; 4];
+/// A 4x4 matrix, row-major, rows and columns in the layout's storage order.
+pub type M4 = [[f64; 4]; 4];
+
+thread_local! {
+    /// The functions an implementation left out that were called since [`take_missing`].
+    static MISSING: RefCell<Vec<&'static str>> = const { RefCell::new(Vec::new()) };
+}
+
+/// What a function an implementation left out returns: NaN in every component, or `None`. The
+/// value is never compared: the check that called it is not applicable.
+pub trait Absent {
+    fn absent() -> Self;
+}
+
+impl Absent for f64 {
+    fn absent() -> f64 {
+        f64::NAN
+    }
+}
+
+impl<T: Absent, const N: usize> Absent for [T; N] {
+    fn absent() -> [T; N] {
+        std::array::from_fn(|_| T::absent())
+    }
+}
+
+impl<T> Absent for Option<T> {
+    fn absent() -> Option<T> {
+        None
+    }
+}
+
+/// The body of a function an implementation left out: records its name for the running check.
+fn missing<R: Absent>(name: &'static str) -> R {
+    MISSING.with(|m| {
+        let mut m = m.borrow_mut();
+        if !m.contains(&name) {
+            m.push(name);
+        }
+    });
+    R::absent()
+}
+
+/// The functions left out that were called on this thread since the last call, in the order
+/// of their first call; the record is cleared.
+pub(super) fn take_missing() -> Vec<&'static str> {
+    MISSING.with(|m| std::mem::take(&mut *m.borrow_mut()))
+}
 
 /// A float type of the generated code.
 trait Float: Copy {
@@ -59,48 +109,162 @@ fn up4x4<T: Float>(m: [[T; 4]; 4]) -> M4 {
     m.map(up)
 }
 
-/// One generated module (`sv::f64`, ...), with values passed in `f64` and in storage order.
-/// Arguments are converted to T, which is exact for the values the checks make (they are
-/// rounded to T when they are made).
+/// A quaternion implementation under audit: a generated module, a peer library through an
+/// adapter ([`crate::adapters`]), or a user's own type.
+///
+/// Values pass in `f64` and in the storage order [`Api::LAYOUT`] declares; an adapter converts
+/// them to its scalar type, which is exact for the values the checks make (they are rounded to
+/// it when they are made), and its results back. A matrix is row-major and acts on column
+/// vectors, whatever the implementation's own storage: `m[i][j]` is the entry in row i and
+/// column j.
+///
+/// Every function is optional. Leave out what the implementation does not have (a peer with no
+/// `step`, no `omega_matrix`): a check that calls a function left out is reported as
+/// [`Status::NotApplicable`](crate::Status::NotApplicable), never as passed, and names the
+/// functions it misses. Map each function to the implementation's own function of the same
+/// meaning, not to a composition written for the audit: the audit checks the library, not the
+/// adapter.
+// The default bodies name their parameters for the documentation, and use none of them.
+#[allow(unused_variables)]
 pub trait Api: 'static {
+    /// What the report calls the implementation.
+    const NAME: &'static str;
     const SCALAR: Scalar;
     const LAYOUT: Layout;
     /// `T::EPSILON`.
-    const EPS: f64;
+    const EPS: f64 = Self::SCALAR.epsilon();
     /// Rounds an `f64` to the nearest T.
-    fn round(x: f64) -> f64;
-    fn identity() -> Q;
-    fn dot(a: Q, b: Q) -> f64;
-    fn inverse(q: Q) -> Q;
-    fn mul(a: Q, b: Q) -> Q;
-    fn left_matrix(a: Q) -> M4;
-    fn right_matrix(b: Q) -> M4;
-    fn rotate(q: Q, p: V) -> V;
-    fn rotate_inverse(q: Q, p: V) -> V;
-    fn normalize(q: Q) -> Q;
-    fn try_normalize(q: Q) -> Option<Q>;
-    fn try_inverse(q: Q) -> Option<Q>;
-    fn from_rotation_vector(phi: V) -> Q;
-    fn to_rotation_vector(q: Q) -> V;
-    fn norm(q: Q) -> f64;
-    fn norm_squared(q: Q) -> f64;
-    fn conjugate(q: Q) -> Q;
-    fn unit_inverse(q: Q) -> Q;
-    fn cross(a: Q, b: Q) -> Q;
-    fn from_axis_angle(axis: V, angle: f64) -> Q;
-    fn try_from_rotation_matrix(m: M3) -> Option<Q>;
-    fn to_rotation_matrix(q: Q) -> M3;
-    fn from_rotation_matrix(m: M3) -> Q;
-    fn derivative(q: Q, omega: V) -> Q;
-    fn omega_matrix(omega: V) -> M4;
-    fn angular_velocity(q: Q, q_dot: Q) -> V;
-    fn step(q: Q, omega: V, h: f64) -> Q;
-    fn integrate(q0: Q, omega: V, t: f64) -> Q;
-    fn pow(q: Q, t: f64) -> Q;
-    fn exp(q: Q) -> Q;
-    fn log(q: Q) -> Q;
-    fn slerp(q1: Q, q2: Q, lambda: f64) -> Q;
-    fn slerp_shortest(q1: Q, q2: Q, lambda: f64) -> Q;
+    fn round(x: f64) -> f64 {
+        Self::SCALAR.round(x)
+    }
+    /// (1, 0).
+    fn identity() -> Q {
+        missing("identity")
+    }
+    /// The inner product of the four components.
+    fn dot(a: Q, b: Q) -> f64 {
+        missing("dot")
+    }
+    /// q* / |q|², for any nonzero q.
+    fn inverse(q: Q) -> Q {
+        missing("inverse")
+    }
+    /// The Hamilton product a ⊗ b (i j = k).
+    fn mul(a: Q, b: Q) -> Q {
+        missing("mul")
+    }
+    /// L(a) with a ⊗ b = L(a) b, in storage order.
+    fn left_matrix(a: Q) -> M4 {
+        missing("left_matrix")
+    }
+    /// R(b) with a ⊗ b = R(b) a, in storage order.
+    fn right_matrix(b: Q) -> M4 {
+        missing("right_matrix")
+    }
+    /// q p q* for a unit q.
+    fn rotate(q: Q, p: V) -> V {
+        missing("rotate")
+    }
+    /// q* p q for a unit q.
+    fn rotate_inverse(q: Q, p: V) -> V {
+        missing("rotate_inverse")
+    }
+    /// q / |q|.
+    fn normalize(q: Q) -> Q {
+        missing("normalize")
+    }
+    /// q / |q|, `None` for a zero or non-finite norm.
+    fn try_normalize(q: Q) -> Option<Q> {
+        missing("try_normalize")
+    }
+    /// q* / |q|², `None` for a zero or non-finite norm.
+    fn try_inverse(q: Q) -> Option<Q> {
+        missing("try_inverse")
+    }
+    /// exp(φ/2): the rotation by |φ| about φ.
+    fn from_rotation_vector(phi: V) -> Q {
+        missing("from_rotation_vector")
+    }
+    /// The rotation vector φ of q, |φ| in [0, π], the same for q and −q.
+    fn to_rotation_vector(q: Q) -> V {
+        missing("to_rotation_vector")
+    }
+    /// |q|.
+    fn norm(q: Q) -> f64 {
+        missing("norm")
+    }
+    /// |q|².
+    fn norm_squared(q: Q) -> f64 {
+        missing("norm_squared")
+    }
+    /// (s, −v).
+    fn conjugate(q: Q) -> Q {
+        missing("conjugate")
+    }
+    /// (s, −v) for a unit q.
+    fn unit_inverse(q: Q) -> Q {
+        missing("unit_inverse")
+    }
+    /// The table's row 5: (0, v₀ × v₁).
+    fn cross(a: Q, b: Q) -> Q {
+        missing("cross")
+    }
+    /// (cos(angle/2), axis sin(angle/2)) for a unit axis.
+    fn from_axis_angle(axis: V, angle: f64) -> Q {
+        missing("from_axis_angle")
+    }
+    /// The unit quaternion of a rotation matrix, `None` when m is not one.
+    fn try_from_rotation_matrix(m: M3) -> Option<Q> {
+        missing("try_from_rotation_matrix")
+    }
+    /// R(q), row-major, acting on column vectors: `m[i][j]` is R_(i+1)(j+1).
+    fn to_rotation_matrix(q: Q) -> M3 {
+        missing("to_rotation_matrix")
+    }
+    /// A unit q with R(q) = m.
+    fn from_rotation_matrix(m: M3) -> Q {
+        missing("from_rotation_matrix")
+    }
+    /// q̇ = ½ (0, ω) ⊗ q.
+    fn derivative(q: Q, omega: V) -> Q {
+        missing("derivative")
+    }
+    /// Ω(ω) with derivative(q, ω) = ½ Ω(ω) q, in storage order.
+    fn omega_matrix(omega: V) -> M4 {
+        missing("omega_matrix")
+    }
+    /// The vector part of 2 q̇ q⁻¹.
+    fn angular_velocity(q: Q, q_dot: Q) -> V {
+        missing("angular_velocity")
+    }
+    /// (cos(θ/2), ω̂ sin(θ/2)) ⊗ q with θ = h|ω|.
+    fn step(q: Q, omega: V, h: f64) -> Q {
+        missing("step")
+    }
+    /// exp(t/2 Ω(ω)) q0 for a constant ω.
+    fn integrate(q0: Q, omega: V, t: f64) -> Q {
+        missing("integrate")
+    }
+    /// q^t.
+    fn pow(q: Q, t: f64) -> Q {
+        missing("pow")
+    }
+    /// The quaternion exponential.
+    fn exp(q: Q) -> Q {
+        missing("exp")
+    }
+    /// The quaternion logarithm.
+    fn log(q: Q) -> Q {
+        missing("log")
+    }
+    /// q1 (q1* q2)^λ, along the arc from q1 to q2 on S³.
+    fn slerp(q1: Q, q2: Q, lambda: f64) -> Q {
+        missing("slerp")
+    }
+    /// slerp with q2 negated when q1 · q2 < 0.
+    fn slerp_shortest(q1: Q, q2: Q, lambda: f64) -> Q {
+        missing("slerp_shortest")
+    }
 }
 
 macro_rules! api {
@@ -110,10 +274,7 @@ macro_rules! api {
         impl Api for $name {
             const SCALAR: Scalar = Scalar::$scalar;
             const LAYOUT: Layout = $layout;
-            const EPS: f64 = <$t>::EPSILON as f64;
-            fn round(x: f64) -> f64 {
-                <$t as Float>::from64(x).to64()
-            }
+            const NAME: &'static str = concat!("quatspec::", stringify!($l), "::", stringify!($t));
             fn identity() -> Q {
                 up(quatspec::$l::$t::identity())
             }

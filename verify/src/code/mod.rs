@@ -19,8 +19,14 @@ mod rows;
 mod runner;
 pub mod strategies;
 
-pub use api::{Api, Module, SvF32, SvF64, VsF32, VsF64, Q, V};
+pub use api::{Absent, Api, Module, SvF32, SvF64, VsF32, VsF64, M3, M4, Q, V};
 pub use error_model::Compared;
+
+/// The functions an implementation left out that were called on this thread since the last
+/// call (the record is cleared): the conventions probe reads it as the runner does.
+pub fn take_missing_calls() -> Vec<&'static str> {
+    api::take_missing()
+}
 
 use crate::{Check, Options};
 use api::{round3, store};

@@ -8,7 +8,7 @@ use proptest::strategy::{BoxedStrategy, Strategy, ValueTree};
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use quatspec_core::{Layout, Type};
 
-use super::api::Api;
+use super::api::{self, Api};
 use super::error_model::Compared;
 use crate::{Check, Counterexample, Input, Options, Scalar, Status, Subject};
 
@@ -154,6 +154,15 @@ fn seed_bytes(seed: u64, layout: Layout, scalar: Scalar, id: &str) -> [u8; 32] {
     crate::seed::stretch(crate::seed::hash(&parts))
 }
 
+/// A case's comparison. A panic of the implementation under audit fails the case: its error is
+/// infinite, and it has no sides to show (the panic's message went to standard error).
+fn call<T>(eval: fn(&T) -> Option<Compared>, v: &T) -> Option<Compared> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| eval(v))) {
+        Ok(c) => c,
+        Err(_) => Some(Compared::new(f64::INFINITY, 0.0, &[], &[])),
+    }
+}
+
 fn fails(c: &Option<Compared>) -> bool {
     matches!(c, Some(c) if !c.ok())
 }
@@ -171,6 +180,7 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
     let seed = seed_bytes(opts.seed, A::LAYOUT, A::SCALAR, def.id);
     let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &seed);
     let mut runner = TestRunner::new_with_rng(config, rng);
+    api::take_missing();
     let (hard, random) = (def.inputs)();
     let (mut undefined, mut failures) = (0usize, 0usize);
     let (mut max_error, mut tolerance) = (0.0f64, 0.0f64);
@@ -186,11 +196,16 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
         }
     };
     for v in &hard {
-        let c = (def.eval)(v);
+        let c = call(def.eval, v);
         record(&c);
         if cex.is_none() && fails(&c) {
             cex = c.map(|c| (v.clone(), c));
         }
+    }
+    // A check that calls a function the implementation left out says nothing of it.
+    let missing = api::take_missing();
+    if !missing.is_empty() {
+        return not_applicable::<A, T>(def, hard.len(), missing);
     }
     for _ in 0..opts.cases {
         let mut tree = match random.new_tree(&mut runner) {
@@ -198,7 +213,7 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
             Err(e) => panic!("strategy of {} failed: {e}", def.id),
         };
         let v = tree.current();
-        let c = (def.eval)(&v);
+        let c = call(def.eval, &v);
         record(&c);
         if cex.is_none() {
             if let Some(c) = c.filter(|c| !c.ok()) {
@@ -207,6 +222,10 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
         }
     }
     let cases = hard.len() + opts.cases;
+    let missing = api::take_missing();
+    if !missing.is_empty() {
+        return not_applicable::<A, T>(def, cases, missing);
+    }
     let counterexample = cex.map(|(v, c)| Counterexample {
         inputs: def
             .params
@@ -241,6 +260,29 @@ fn run<A: Api, T: Args>(def: &Def<T>, opts: &Options) -> Check {
         tolerance,
         counterexample,
         holds_when: None,
+        missing: Vec::new(),
+    }
+}
+
+/// The report of a check that calls functions the implementation does not have.
+fn not_applicable<A: Api, T>(def: &Def<T>, cases: usize, missing: Vec<&str>) -> Check {
+    Check {
+        row: def.row,
+        layout: A::LAYOUT,
+        name: def.name.to_string(),
+        accuracy: def.accuracy,
+        scalar: A::SCALAR,
+        subject: Subject::Code,
+        claim: def.claim.to_string(),
+        status: Status::NotApplicable,
+        cases,
+        undefined: cases,
+        failures: 0,
+        max_error: 0.0,
+        tolerance: 0.0,
+        counterexample: None,
+        holds_when: None,
+        missing: missing.into_iter().map(String::from).collect(),
     }
 }
 
@@ -257,7 +299,7 @@ fn shrink<T: Debug>(
     }
     for _ in 0..MAX_SHRINK {
         let w = tree.current();
-        let more = match eval(&w) {
+        let more = match call(eval, &w) {
             Some(c) if !c.ok() => {
                 best = (w, c);
                 tree.simplify()
