@@ -13,10 +13,12 @@
 //! audit records a finding with the first counterexample and where it does hold. Any other
 //! claim is a promise of the generated code: where it is false, the check fails.
 
+pub mod adapters;
 pub mod cases;
 mod claims;
 pub mod code;
 pub mod conditions;
+pub mod convention;
 pub mod exact;
 mod layout_proofs;
 mod numeric;
@@ -26,7 +28,10 @@ mod seed;
 use quatspec_core::Spec;
 
 pub use layout_proofs::layout_proofs;
-pub use quatspec_core::report::{Check, Counterexample, Input, Report, Scalar, Status, Subject};
+pub use quatspec_core::report::{
+    Check, Convention, Counterexample, Frame, Input, MatrixSide, Product, Report, Scalar, Sense,
+    Status, Subject,
+};
 
 /// Options of an audit run.
 #[derive(Clone, Debug)]

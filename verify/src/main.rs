@@ -1,24 +1,28 @@
-//! `cargo run --release -p quatspec-verify [-- --cases N] [--json FILE] [--accuracy FILE]`: the
-//! audit.
+//! `cargo run --release -p quatspec-verify [-- --impl NAME] [--cases N] [--json FILE]
+//! [--accuracy FILE]`: the audit of the generated code, or of another
+//! implementation.
 
 use std::process::ExitCode;
 
 use quatspec_core::accuracy::Accuracy;
-use quatspec_verify::{Options, Report, Status};
+use quatspec_verify::{adapters, report, Options, Report, Status};
 
 const USAGE: &str = "\
-usage: quatspec-verify [--cases N] [--json FILE] [--accuracy FILE]
+usage: quatspec-verify [--impl NAME] [--cases N] [--json FILE] [--accuracy FILE]
 
+  --impl NAME      audit another implementation with the checks of the generated code:
+                   glam-f32, glam-f64, nalgebra-f32 or nalgebra-f64
   --cases N        random cases per numeric check, after the hard ones (default 10000)
   --json FILE      the report: every check with its status, cases, worst error and tolerance
   --accuracy FILE  each generated function's worst error in ulp (the project keeps the run
                    with the default options in core/spec/accuracy.json)
 
-Exits with 1 when a check of the project's code fails; a finding of the table alone does not.";
+Exits with 1 when a check of the code audited fails; a finding of the table alone does not.";
 
 /// What the command line asks for.
 struct Args {
     opts: Options,
+    implementation: Option<String>,
     json: Option<String>,
     accuracy: Option<String>,
 }
@@ -26,6 +30,7 @@ struct Args {
 fn args() -> Result<Option<Args>, String> {
     let mut out = Args {
         opts: Options::default(),
+        implementation: None,
         json: None,
         accuracy: None,
     };
@@ -39,11 +44,24 @@ fn args() -> Result<Option<Args>, String> {
                     .parse()
                     .map_err(|_| format!("--cases takes a number, not `{n}`"))?;
             }
+            "--impl" => {
+                let name = value("a name")?;
+                if !adapters::NAMES.contains(&name.as_str()) {
+                    return Err(format!(
+                        "--impl takes one of {}, not `{name}`",
+                        adapters::NAMES.join(", ")
+                    ));
+                }
+                out.implementation = Some(name);
+            }
             "--json" => out.json = Some(value("a file name")?),
             "--accuracy" => out.accuracy = Some(value("a file name")?),
             "-h" | "--help" => return Ok(None),
             other => return Err(format!("unknown argument `{other}` (try --help)")),
         }
+    }
+    if out.implementation.is_some() && out.accuracy.is_some() {
+        return Err("--accuracy is the generated code's; it does not go with --impl".into());
     }
     Ok(Some(out))
 }
@@ -68,49 +86,92 @@ fn main() -> ExitCode {
         }
     };
     let start = std::time::Instant::now();
-    let report = Report {
-        spec_sha256: quatspec_core::sha256::sha256_hex(spec.source.as_bytes()),
-        implementation: None,
-        convention: None,
-        checks: quatspec_verify::audit(&spec, &args.opts),
+    let spec_sha256 = quatspec_core::sha256::sha256_hex(spec.source.as_bytes());
+    let report = match &args.implementation {
+        None => {
+            let report = Report {
+                spec_sha256,
+                implementation: None,
+                convention: None,
+                checks: quatspec_verify::audit(&spec, &args.opts),
+            };
+            println!(
+                "quatspec audit of {} (sha256 {})",
+                spec.file, report.spec_sha256
+            );
+            // The generated code's float functions (its `math` module takes std where both
+            // are on).
+            let math = if cfg!(feature = "std") {
+                "the standard library"
+            } else {
+                "libm, as in the no_std build"
+            };
+            println!(
+                "Float functions of the generated code: {math}. Each numeric check takes its hard \
+                 cases ({} for a check of the spec), then {} random ones.",
+                quatspec_verify::cases::Cases::SPECIAL,
+                args.opts.cases
+            );
+            println!();
+            print!("{}", report::table(&report.checks));
+            report
+        }
+        Some(name) => {
+            let Some(a) = adapters::audit_named(name, &args.opts) else {
+                unreachable!("--impl names are checked when they are read");
+            };
+            let layout = a.checks.first().map(|c| c.layout.name()).unwrap_or("?");
+            println!(
+                "quatspec audit of {} (as --impl {name}, layout {layout}) with the checks of the \
+                 generated code from {} (sha256 {spec_sha256})",
+                a.name, spec.file
+            );
+            println!(
+                "Each check takes its hard cases, then {} random ones: the same inputs as the \
+                 generated module of the same layout and scalar type, shown as \"ours\".",
+                args.opts.cases
+            );
+            println!();
+            print!("{}", report::convention(&a.convention));
+            println!();
+            print!("{}", report::comparison(&a.checks, &a.ours));
+            println!();
+            print!("{}", report::not_applicable(&a.checks));
+            Report {
+                spec_sha256,
+                implementation: Some(a.name.to_string()),
+                convention: Some(a.convention),
+                checks: a.checks,
+            }
+        }
     };
     let checks = &report.checks;
-    println!(
-        "quatspec audit of {} (sha256 {})",
-        spec.file, report.spec_sha256
-    );
-    // The generated code's float functions (its `math` module takes std where both are on).
-    let math = if cfg!(feature = "std") {
-        "the standard library"
-    } else {
-        "libm, as in the no_std build"
-    };
-    println!(
-        "Float functions of the generated code: {math}. Each numeric check takes its hard cases \
-         ({} for a check of the spec), then {} random ones.",
-        quatspec_verify::cases::Cases::SPECIAL,
-        args.opts.cases
-    );
     println!();
-    print!("{}", quatspec_verify::report::table(checks));
-    println!();
-    print!("{}", quatspec_verify::report::findings(checks));
+    print!("{}", report::findings(checks));
     let count = |s: Status| checks.iter().filter(|c| c.status == s).count();
     println!(
-        "\n{} checks: {} proved, {} passed, {} failed, {} findings of the table ({:.2} s)",
+        "\n{} checks: {} proved, {} passed, {} failed, {} findings of the table, {} not \
+         applicable ({:.2} s)",
         checks.len(),
         count(Status::Proved),
         count(Status::Passed),
         count(Status::Failed),
         count(Status::Finding),
+        count(Status::NotApplicable),
         start.elapsed().as_secs_f64()
     );
     let files = [
-        (args.json, report.to_json()),
-        (args.accuracy, Accuracy::of(checks).to_json()),
+        (args.json, Some(report.to_json())),
+        (
+            args.accuracy,
+            report
+                .implementation
+                .is_none()
+                .then(|| Accuracy::of(checks).to_json()),
+        ),
     ];
     for (file, text) in files {
-        if let Some(f) = file {
+        if let (Some(f), Some(text)) = (file, text) {
             if let Err(e) = std::fs::write(&f, text) {
                 eprintln!("error: cannot write {f}: {e}");
                 return ExitCode::from(2);

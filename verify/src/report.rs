@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use crate::{Check, Input, Scalar, Status};
+use crate::{Check, Convention, Input, Scalar, Status};
 
 /// One line per check: row, layout, status, cases, worst error against tolerance, name.
 pub fn table(checks: &[Check]) -> String {
@@ -87,4 +87,115 @@ pub fn findings(checks: &[Check]) -> String {
 fn fmt_values(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
     format!("[{}]", parts.join(", "))
+}
+
+/// The conventions an implementation showed, a line each.
+pub fn convention(c: &Convention) -> String {
+    let name = |v: Option<&'static str>| {
+        v.unwrap_or("not shown (a function it needs is left out, or neither prediction held)")
+    };
+    let mut s = String::from("Conventions its functions show:\n");
+    for (what, value) in [
+        (
+            "layout (where identity() puts the 1)",
+            name(c.layout.map(|l| l.name())),
+        ),
+        (
+            "product (i ⊗ j = k or -k)",
+            name(c.product.map(|p| p.name())),
+        ),
+        (
+            "rotation (a quarter turn about z on e_x)",
+            name(c.rotation.map(|r| r.name())),
+        ),
+        (
+            "frame of ω (in derivative)",
+            name(c.omega_frame.map(|f| f.name())),
+        ),
+        (
+            "matrix (rotate(q, p) = m p, p a column or a row)",
+            name(c.matrix.map(|m| m.name())),
+        ),
+    ] {
+        let _ = writeln!(s, "  {what:<50} {value}");
+    }
+    s
+}
+
+/// The checks of an implementation beside the same checks of the generated module (on the
+/// same inputs): a line per applicable check, then the accuracy checks where the
+/// implementation's worst error is larger, in ulp.
+pub fn comparison(checks: &[Check], ours: &[Check]) -> String {
+    let same = |c: &Check| {
+        ours.iter()
+            .find(|o| o.row == c.row && o.name == c.name && o.claim == c.claim)
+    };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:>3}  {:<6} {:<8} {:>6} {:>10} {:>10} {:>10}  check",
+        "row", "scalar", "status", "cases", "max error", "ours", "tolerance"
+    );
+    let mut worse = Vec::new();
+    for c in checks.iter().filter(|c| c.status != Status::NotApplicable) {
+        let o = same(c);
+        let ours = o.map_or("-".to_string(), |o| format!("{:.3e}", o.max_error));
+        let _ = writeln!(
+            s,
+            "{:>3}  {:<6} {:<8} {:>6} {:>10.3e} {:>10} {:>10.3e}  {}",
+            c.row,
+            c.scalar.name(),
+            c.status.name(),
+            c.cases,
+            c.max_error,
+            ours,
+            c.tolerance,
+            c.claim
+        );
+        if let Some(o) = o.filter(|o| c.accuracy && c.max_error > o.max_error) {
+            worse.push((c, o));
+        }
+    }
+    if !worse.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nLess accurate than the generated code on the same inputs (worst error in ulp):"
+        );
+        for (c, o) in worse {
+            let eps = c.scalar.epsilon();
+            let _ = writeln!(
+                s,
+                "  row {:>2} {:<22} {:>12.2} against {:>8.2}  {}",
+                c.row,
+                c.name,
+                c.max_error / eps,
+                o.max_error / eps,
+                c.claim
+            );
+        }
+    }
+    s
+}
+
+/// The checks an implementation cannot take, with the functions it lacks.
+pub fn not_applicable(checks: &[Check]) -> String {
+    let na: Vec<&Check> = checks
+        .iter()
+        .filter(|c| c.status == Status::NotApplicable)
+        .collect();
+    if na.is_empty() {
+        return String::new();
+    }
+    let mut s = format!(
+        "Not applicable ({} checks): the implementation has no function of the same meaning as\n",
+        na.len()
+    );
+    let mut lacks: Vec<&str> = na
+        .iter()
+        .flat_map(|c| c.missing.iter().map(String::as_str))
+        .collect();
+    lacks.sort_unstable();
+    lacks.dedup();
+    let _ = writeln!(s, "  {}", lacks.join(", "));
+    s
 }
