@@ -20,6 +20,7 @@ pub mod code;
 pub mod conditions;
 pub mod convention;
 pub mod exact;
+pub mod junit;
 mod layout_proofs;
 mod numeric;
 pub mod report;

@@ -1,19 +1,20 @@
 //! `cargo run --release -p quatspec-verify [-- --impl NAME] [--cases N] [--json FILE]
-//! [--accuracy FILE]`: the audit of the generated code, or of another
+//! [--junit FILE] [--accuracy FILE]`: the audit of the generated code, or of another
 //! implementation.
 
 use std::process::ExitCode;
 
 use quatspec_core::accuracy::Accuracy;
-use quatspec_verify::{adapters, report, Options, Report, Status};
+use quatspec_verify::{adapters, junit, report, Options, Report, Status};
 
 const USAGE: &str = "\
-usage: quatspec-verify [--impl NAME] [--cases N] [--json FILE] [--accuracy FILE]
+usage: quatspec-verify [--impl NAME] [--cases N] [--json FILE] [--junit FILE] [--accuracy FILE]
 
   --impl NAME      audit another implementation with the checks of the generated code:
                    glam-f32, glam-f64, nalgebra-f32 or nalgebra-f64
   --cases N        random cases per numeric check, after the hard ones (default 10000)
   --json FILE      the report: every check with its status, cases, worst error and tolerance
+  --junit FILE     the same checks as JUnit XML, for a CI system to show
   --accuracy FILE  each generated function's worst error in ulp (the project keeps the run
                    with the default options in core/spec/accuracy.json)
 
@@ -24,6 +25,7 @@ struct Args {
     opts: Options,
     implementation: Option<String>,
     json: Option<String>,
+    junit: Option<String>,
     accuracy: Option<String>,
 }
 
@@ -32,6 +34,7 @@ fn args() -> Result<Option<Args>, String> {
         opts: Options::default(),
         implementation: None,
         json: None,
+        junit: None,
         accuracy: None,
     };
     let mut args = std::env::args().skip(1);
@@ -55,6 +58,7 @@ fn args() -> Result<Option<Args>, String> {
                 out.implementation = Some(name);
             }
             "--json" => out.json = Some(value("a file name")?),
+            "--junit" => out.junit = Some(value("a file name")?),
             "--accuracy" => out.accuracy = Some(value("a file name")?),
             "-h" | "--help" => return Ok(None),
             other => return Err(format!("unknown argument `{other}` (try --help)")),
@@ -160,8 +164,10 @@ fn main() -> ExitCode {
         count(Status::NotApplicable),
         start.elapsed().as_secs_f64()
     );
+    let suite = report.implementation.as_deref().unwrap_or("quatspec");
     let files = [
         (args.json, Some(report.to_json())),
+        (args.junit, Some(junit::junit(suite, checks))),
         (
             args.accuracy,
             report

@@ -391,3 +391,34 @@ fn the_example_adapter_passes_what_it_can_take() {
         assert_eq!(c.status, Status::Passed, "{}", c.claim);
     }
 }
+
+/// The JUnit XML of an --impl run: a failure per failed check, a skipped case per check that
+/// is not applicable, every element closed, and the reserved characters of the claims escaped.
+#[test]
+fn junit_shows_failures_and_checks_not_applicable() {
+    let a = adapters::audit_named("nalgebra-f64", &options(100)).expect("nalgebra-f64");
+    let xml = quatspec_verify::junit::junit(a.name, &a.checks);
+    let count = |s: Status| a.checks.iter().filter(|c| c.status == s).count();
+    assert!(count(Status::Failed) > 0 && count(Status::NotApplicable) > 0);
+    assert_eq!(xml.matches("<failure ").count(), count(Status::Failed));
+    assert_eq!(
+        xml.matches("<skipped ").count(),
+        count(Status::NotApplicable)
+    );
+    assert_eq!(xml.matches("<testcase ").count(), a.checks.len());
+    assert_eq!(
+        xml.matches("<testsuite ").count(),
+        xml.matches("</testsuite>").count()
+    );
+    assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites "));
+    assert!(xml.ends_with("</testsuites>\n"));
+    // "|q| >= 1e-3" and "sin²Θ < 64δ" appear in claims: no raw < or > inside attribute values.
+    for line in xml.lines().filter(|l| l.contains("name=\"")) {
+        let inner = line
+            .trim()
+            .trim_start_matches('<')
+            .trim_end_matches('>')
+            .trim_end_matches('/');
+        assert!(!inner.contains('<') && !inner.contains('>'), "{line}");
+    }
+}
