@@ -280,8 +280,9 @@ fn what_the_readme_says_of_glam_and_nalgebra_holds() {
     let opts = options(300);
     let glam32 = adapters::audit_named("glam-f32", &opts).expect("glam-f32");
     let glam64 = adapters::audit_named("glam-f64", &opts).expect("glam-f64");
+    let na32 = adapters::audit_named("nalgebra-f32", &opts).expect("nalgebra-f32");
     let na64 = adapters::audit_named("nalgebra-f64", &opts).expect("nalgebra-f64");
-    for a in [&glam32, &glam64, &na64] {
+    for a in [&glam32, &glam64, &na32, &na64] {
         let f = |name: &str| failed(&a.checks, name);
         // The product and the rotation of a vector hold to the tolerance of the generated code.
         for name in ["mul", "rotate", "dot", "to_rotation_matrix"] {
@@ -335,21 +336,28 @@ fn what_the_readme_says_of_glam_and_nalgebra_holds() {
             a.name
         );
     }
-    let f = |name: &str| failed(&na64.checks, name);
-    // Close pairs lose half the digits: the angle is acos(q1·q2) and its sine √(1 - c²).
-    assert!(starts(
-        &f("slerp_shortest"),
-        "slerp_shortest(q1, q2, λ) = W₁q1 + W₂σq2 (exact weights) for close pairs"
-    ));
-    // pow(q, 0) is NaN at the identity (powf is exp(t ln q), and ln's axis is 0/0 there);
-    // exp(log(q)) loses a vector part of 5e-10.
-    assert!(starts(&f("pow"), "pow(q, 0) = identity() exactly"));
-    assert!(starts(&f("exp"), "exp(log(q)) = q"));
-    // try_normalize is UnitQuaternion::try_new(q, 0): None for a tiny q whose |q|² underflows.
-    assert!(starts(
-        &f("try_normalize"),
-        "try_normalize(q) is None exactly where"
-    ));
+    for a in [&na32, &na64] {
+        let f = |name: &str| failed(&a.checks, name);
+        // Close pairs lose half the digits: the angle is acos(q1·q2) and its sine √(1 - c²).
+        assert!(starts(
+            &f("slerp_shortest"),
+            "slerp_shortest(q1, q2, λ) = W₁q1 + W₂σq2 (exact weights) for close pairs"
+        ));
+        // A pair whose q1·q2 rounds to 1 gives q1, at λ = 1 too.
+        assert!(starts(
+            &f("slerp_shortest"),
+            "slerp_shortest(q1, q2, 1) = σq2"
+        ));
+        // pow(q, 0) is NaN at the identity (powf is exp(t ln q), and ln's axis is 0/0 there);
+        // exp(log(q)) loses a vector part of 5e-10.
+        assert!(starts(&f("pow"), "pow(q, 0) = identity() exactly"));
+        assert!(starts(&f("exp"), "exp(log(q)) = q"));
+        // try_normalize is UnitQuaternion::try_new(q, 0): None for a tiny q whose |q|² underflows.
+        assert!(starts(
+            &f("try_normalize"),
+            "try_normalize(q) is None exactly where"
+        ));
+    }
     // Its report reads back, conventions and all.
     let report = Report {
         spec_sha256: String::new(),
