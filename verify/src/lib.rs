@@ -9,6 +9,8 @@
 //!   (`claims.rs`, `numeric.rs`);
 //! - the generated functions themselves, in both layouts and both scalar types ([`code`]).
 //!
+//! Beside the audit, [`vectors`] writes the language-neutral test vectors of the API.
+//!
 //! A claim that depends on a literal entry is a statement of the table: where it is false, the
 //! audit records a finding with the first counterexample and where it does hold. Any other
 //! claim is a promise of the generated code: where it is false, the check fails.
@@ -25,6 +27,7 @@ mod layout_proofs;
 mod numeric;
 pub mod report;
 mod seed;
+pub mod vectors;
 
 use quatspec_core::Spec;
 
