@@ -71,6 +71,11 @@ fn args() -> Result<Option<Args>, String> {
 }
 
 fn main() -> ExitCode {
+    // `vectors ...`: the test vectors (quatspec_verify::vectors), not the audit.
+    let rest: Vec<String> = std::env::args().skip(1).collect();
+    if rest.first().map(String::as_str) == Some("vectors") {
+        return quatspec_verify::vectors::command(&rest[1..]);
+    }
     let args = match args() {
         Ok(Some(a)) => a,
         Ok(None) => {
