@@ -120,6 +120,15 @@ impl Value {
         }
     }
 
+    /// Every number rounded to p.
+    fn round(&mut self, p: Precision) {
+        match self {
+            Value::Null => {}
+            Value::Number(n) => n.0 = p.round(n.0),
+            Value::List(l) => l.iter_mut().for_each(|v| v.round(p)),
+        }
+    }
+
     /// The value as a number, if it is one.
     pub fn number(&self) -> Option<f64> {
         match self {
@@ -199,8 +208,17 @@ pub struct Vectors {
 
 impl Vectors {
     /// Reads a file; the error says what is wrong and where.
+    /// Numbers are read as f64 and then rounded to the file's scalar type: the shortest digits
+    /// of an f32 are that f32's, not an f64's.
     pub fn from_json(text: &str) -> Result<Vectors, serde_json::Error> {
-        serde_json::from_str(text)
+        let mut v: Vectors = serde_json::from_str(text)?;
+        if let Some(p) = v.precision() {
+            for c in &mut v.cases {
+                c.expected.round(p);
+                c.inputs.values_mut().for_each(|x| x.round(p));
+            }
+        }
+        Ok(v)
     }
 
     /// The scalar type of the file (`None` for a name other than f32 and f64).

@@ -765,7 +765,7 @@ fn norm(e: &mut Env, a: &[Arg]) -> Expect {
     let n = exact::round_sqrt(&n2, e.p);
     Expect {
         out: Out::S(n),
-        bound: 5.0 * e.u() * norm_f(&q) + e.lambda(),
+        bound: 5.0 * e.u() * n + e.lambda(),
         rounded: true,
     }
 }
@@ -1335,7 +1335,14 @@ fn exp(e: &mut Env, a: &[Arg]) -> Expect {
     let k = e.ctx.sinc(&n).mul(&es);
     let c = e.ctx.cos(&n).mul(&es);
     let out = round_q(e, &[c, k.mul(&v[0]), k.mul(&v[1]), k.mul(&v[2])]);
-    let bound = (9.0 + 2.5 * n.approx()) * e.u() * es.approx();
+    // e^s is |exp(q)|, at most twice the largest component: that where e^s overflows alone.
+    let k = (9.0 + 2.5 * n.approx()) * e.u();
+    let es = es.approx();
+    let bound = if es.is_finite() {
+        k * es
+    } else {
+        (2.0 * k) * max_abs(&out)
+    };
     Expect {
         out: Out::Q(out),
         bound: bound + 4.0 * e.lambda(),

@@ -108,8 +108,12 @@ fn tolerance(want: &Expect, p: Precision) -> f64 {
     let t = want.bound / p.ulp(scale) + if want.rounded { 0.5 } else { 0.0 };
     if t < 1e12 {
         (t * 100.0).ceil() / 100.0
-    } else {
+    } else if t.is_finite() {
         t
+    } else {
+        // A bound of a result past T's range: the expected value is ∞ there, and its
+        // components are compared as such; the tolerance stays a number.
+        0.0
     }
 }
 
