@@ -45,8 +45,8 @@ pub fn generate_function(
 /// An entry's expansions in one layout: its body and its checked variant's guard. They do not
 /// depend on the scalar type, so the two modules of a layout share them.
 pub(crate) struct EntryGraphs {
-    body: Expanded,
-    guard: Option<Expanded>,
+    pub(crate) body: Expanded,
+    pub(crate) guard: Option<Expanded>,
 }
 
 impl EntryGraphs {

@@ -174,6 +174,47 @@ fn module_from(job: &Job, graphs: &mut Vec<Option<function::EntryGraphs>>) -> Mo
     }
 }
 
+/// The C99 header of `selection`'s functions in `layout` and `scalar`, each named `prefix` and
+/// its name (`quatspec_vs_f64_mul` with the default prefix, [`c_prefix`]); from the same plans
+/// as the Rust module, printed by [`render::clike`].
+pub fn generate_c(
+    spec: &Spec,
+    layout: Layout,
+    scalar: Scalar,
+    selection: &Selection,
+    provenance: &Provenance,
+    prefix: &str,
+) -> String {
+    quatspec_core::stack::on_big_stack(|| {
+        text::c::header(spec, layout, scalar, selection, provenance, prefix)
+    })
+}
+
+/// The default prefix of the C functions' names: `quatspec_vs_f64_`.
+pub fn c_prefix(layout: Layout, scalar: Scalar) -> String {
+    text::c::default_prefix(layout, scalar)
+}
+
+/// The WGSL file of `selection`'s functions in `layout` (f32: WGSL's float), each named
+/// `prefix` and its name (`quatspec_vs_mul` with the default prefix, [`wgsl_prefix`]); from
+/// the same plans as the Rust module, printed by [`render::clike`].
+pub fn generate_wgsl(
+    spec: &Spec,
+    layout: Layout,
+    selection: &Selection,
+    provenance: &Provenance,
+    prefix: &str,
+) -> String {
+    quatspec_core::stack::on_big_stack(|| {
+        text::wgsl::file(spec, layout, selection, provenance, prefix)
+    })
+}
+
+/// The default prefix of the WGSL functions' names: `quatspec_vs_`.
+pub fn wgsl_prefix(layout: Layout) -> String {
+    text::wgsl::default_prefix(layout)
+}
+
 /// The audit's measurements of the project's functions: the committed accuracy file
 /// ([`quatspec_core::ACCURACY_FILE`]).
 pub fn project_accuracy() -> Result<Accuracy, String> {

@@ -75,7 +75,7 @@ pub(crate) fn tree(
 impl Selection {
     /// Whether the module holds entry `e`'s function: a public entry's where its name or its
     /// checked variant's is selected, a literal form's where the table is.
-    fn holds(&self, e: &Entry) -> bool {
+    pub(crate) fn holds(&self, e: &Entry) -> bool {
         match e.kind {
             EntryKind::Public => {
                 self.names(&e.name) || e.checked.as_ref().is_some_and(|c| self.names(&c.name))
@@ -87,7 +87,7 @@ impl Selection {
 
     /// Whether the function `name` is selected (all are, without a list). A checked variant
     /// comes only when it is selected; its base always comes with it.
-    fn names(&self, name: &str) -> bool {
+    pub(crate) fn names(&self, name: &str) -> bool {
         self.functions
             .as_ref()
             .is_none_or(|names| names.iter().any(|n| n == name))

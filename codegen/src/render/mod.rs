@@ -1,5 +1,7 @@
-//! Rendering: plans and lane forms as syn's syntax tree, built through [`crate::ast`].
+//! Rendering: plans and lane forms as syn's syntax tree, built through [`crate::ast`], and
+//! plans as C and WGSL text ([`clike`]).
 
+pub mod clike;
 pub mod lanes;
 pub mod scalar;
 

@@ -1,4 +1,8 @@
-//! Text: a generated module's header and its syntax tree printed by prettyplease.
+//! Text: a generated module's header and its syntax tree printed by prettyplease; the C and
+//! WGSL files ([`c`], [`wgsl`]).
+
+pub(crate) mod c;
+pub(crate) mod wgsl;
 
 use quatspec_core::layout::Layout;
 use quatspec_core::model::Spec;
