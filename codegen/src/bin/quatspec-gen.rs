@@ -3,6 +3,8 @@
 //! ```text
 //! quatspec-gen doc [--out FILE] [--audit FILE] [--spec FILE]
 //! quatspec-gen emit --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--scalar-only] [--spec FILE] [--out FILE]
+//! quatspec-gen emit --lang c --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--prefix P] [--spec FILE] [--out FILE]
+//! quatspec-gen emit --lang wgsl --layout sv|vs [--functions a,b,...] [--prefix P] [--spec FILE] [--out FILE]
 //! ```
 //!
 //! Every error goes to stderr with a non-zero exit status: 2 for bad arguments, 1 for anything
@@ -14,7 +16,8 @@ use std::process::ExitCode;
 
 use quatspec_codegen::docs::{conventions, legend, read_audit};
 use quatspec_codegen::{
-    generate_measured_module, project_accuracy, MathBackend, Provenance, Scalar, Selection,
+    c_prefix, generate_c, generate_measured_module, generate_wgsl, project_accuracy, wgsl_prefix,
+    MathBackend, Provenance, Scalar, Selection,
 };
 use quatspec_core::model::{EntryKind, Spec};
 use quatspec_core::Layout;
@@ -32,6 +35,15 @@ usage:
       function whose four results (or a 3-vector's three) are one tree of sums of products
       (`mul`, `rotate`), or whose likely arm of an `unlikely` branch is one (`normalize`), also
       gets an SSE2 body for x86-64, the same results bit for bit; --scalar-only leaves it out
+  quatspec-gen emit --lang c --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--prefix P]
+                   [--spec FILE] [--out FILE]
+      writes one header-only C99 file of static inline functions named P<name> (default
+      quatspec_<layout>_<scalar>_), needing <math.h> and <stdint.h> only: the same operations in
+      the same order as the Rust functions, so the same results bit for bit with -ffp-contract=off
+  quatspec-gen emit --lang wgsl --layout sv|vs [--functions a,b,...] [--prefix P] [--spec FILE]
+                   [--out FILE]
+      writes the functions in WGSL, f32 over vec4<f32>, vec3<f32> and mat3x3<f32> (default prefix
+      quatspec_<layout>_)
 
   --spec FILE   a spec in the quatspec language (default: the project's core/spec/quaternions.qspec)
   --out FILE    where to write (default: standard output)
@@ -67,6 +79,16 @@ struct Options {
     scalar: Option<Scalar>,
     functions: Option<Vec<String>>,
     scalar_only: bool,
+    lang: Option<Lang>,
+    prefix: Option<String>,
+}
+
+/// The language `emit` writes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Lang {
+    Rust,
+    C,
+    Wgsl,
 }
 
 fn main() -> ExitCode {
@@ -148,6 +170,8 @@ fn options(command: &str, args: &[String]) -> Result<Options, Failure> {
                 "--scalar",
                 "--functions",
                 "--scalar-only",
+                "--lang",
+                "--prefix",
             ],
         };
         if !allowed.contains(&flag) {
@@ -217,6 +241,34 @@ fn options(command: &str, args: &[String]) -> Result<Options, Failure> {
                         )))
                     }
                 });
+            }
+            "--lang" => {
+                dup(o.lang.is_some())?;
+                o.lang = Some(match value.as_str() {
+                    "rust" => Lang::Rust,
+                    "c" => Lang::C,
+                    "wgsl" => Lang::Wgsl,
+                    other => {
+                        return Err(usage(format!(
+                            "`--lang` is `rust`, `c` or `wgsl`, not `{other}`"
+                        )))
+                    }
+                });
+            }
+            "--prefix" => {
+                dup(o.prefix.is_some())?;
+                let ok = value
+                    .chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                    && value.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+                if !ok {
+                    return Err(usage(format!(
+                        "`--prefix` is the start of an identifier (letters, digits and `_`, not \
+                         starting with a digit), not `{value}`"
+                    )));
+                }
+                o.prefix = Some(value);
             }
             _ => {
                 dup(o.functions.is_some())?;
@@ -328,12 +380,28 @@ fn shell_word(a: &str) -> String {
 }
 
 fn emit(opts: &Options, args: &[String]) -> Result<(), Failure> {
+    let lang = opts.lang.unwrap_or(Lang::Rust);
     let layout = opts
         .layout
         .ok_or_else(|| usage("`emit` needs `--layout sv` or `--layout vs`"))?;
-    let scalar = opts
-        .scalar
-        .ok_or_else(|| usage("`emit` needs `--scalar f32` or `--scalar f64`"))?;
+    let scalar = match (lang, opts.scalar) {
+        (Lang::Wgsl, Some(Scalar::F64)) => {
+            return Err(usage(
+                "`--lang wgsl` writes f32 (WGSL has no f64): leave out `--scalar`",
+            ))
+        }
+        (Lang::Wgsl, _) => Scalar::F32,
+        (_, Some(s)) => s,
+        (_, None) => return Err(usage("`emit` needs `--scalar f32` or `--scalar f64`")),
+    };
+    if lang != Lang::Rust && opts.scalar_only {
+        return Err(usage(
+            "`--scalar-only` is for Rust: C and WGSL are scalar code",
+        ));
+    }
+    if lang == Lang::Rust && opts.prefix.is_some() {
+        return Err(usage("`--prefix` is for `--lang c` and `--lang wgsl`"));
+    }
     let spec = load_spec(opts)?;
     let known = function_names(&spec);
     if let Some(wanted) = &opts.functions {
@@ -373,6 +441,26 @@ fn emit(opts: &Options, args: &[String]) -> Result<(), Failure> {
         spec_file: spec.file.clone(),
         command: format!("quatspec-gen {}", words.join(" ")),
     };
+    match lang {
+        Lang::Rust => {}
+        Lang::C => {
+            let prefix = opts
+                .prefix
+                .clone()
+                .unwrap_or_else(|| c_prefix(layout, scalar));
+            let text = guarded("generating the code", || {
+                generate_c(&spec, layout, scalar, &selection, &provenance, &prefix)
+            })?;
+            return write_out(opts, &text);
+        }
+        Lang::Wgsl => {
+            let prefix = opts.prefix.clone().unwrap_or_else(|| wgsl_prefix(layout));
+            let text = guarded("generating the code", || {
+                generate_wgsl(&spec, layout, &selection, &provenance, &prefix)
+            })?;
+            return write_out(opts, &text);
+        }
+    }
     // The committed measurements are of the project's spec: `--spec FILE` quotes none.
     let accuracy = match opts.spec {
         None => Some(project_accuracy().map_err(failure)?),
