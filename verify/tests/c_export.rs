@@ -1,0 +1,420 @@
+//! The C export (`quatspec-gen emit --lang c`) against the test vectors and against the Rust
+//! functions: each of the four headers compiles without a warning under the three compilers'
+//! flags of the issue, and a driver compiled with gcc at -O2 (with -ffp-contract=off) and at
+//! -O0 passes every case of the matching vectors file and returns the Rust function's result
+//! bit for bit.
+//!
+//! The test needs gcc and g++. Where they are missing it fails and says so: it never passes
+//! without having compiled the C.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use quatspec_codegen::{c_prefix, generate_c, Provenance, Scalar, Selection};
+use quatspec_core::model::{EntryKind, Spec, Type};
+use quatspec_core::Layout;
+use quatspec_verify::vectors::{
+    self, error_ulp, Generated, Implementation, Precision, Value, Vectors,
+};
+
+/// A folder of the test's own under the target directory.
+fn work_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot make {}: {e}", dir.display()));
+    dir
+}
+
+/// Runs a compiler; a missing one fails the test with what to install.
+fn compile(compiler: &str, args: &[&str]) {
+    let out = Command::new(compiler)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| {
+            panic!(
+                "the C export's test needs `{compiler}` and cannot run it ({e}): install it \
+             (Debian: apt-get install gcc g++); this test does not pass without a C compiler"
+            )
+        });
+    assert!(
+        out.status.success(),
+        "{compiler} {}\n{}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn scalar_of(p: Precision) -> Scalar {
+    match p {
+        Precision::F64 => Scalar::F64,
+        Precision::F32 => Scalar::F32,
+    }
+}
+
+fn components(ty: Type) -> usize {
+    match ty {
+        Type::Scalar | Type::Bool => 1,
+        Type::Vec3 | Type::Row3 => 3,
+        Type::Quat => 4,
+        Type::Mat3 => 9,
+        Type::Mat4 => 16,
+    }
+}
+
+/// The C declaration of a local array (or scalar) for a value of type `ty`.
+fn decl(t: &str, name: &str, ty: Type) -> String {
+    match ty {
+        Type::Scalar | Type::Bool => format!("{t} {name}[1]"),
+        Type::Mat3 => format!("{t} {name}[3][3]"),
+        Type::Mat4 => format!("{t} {name}[4][4]"),
+        _ => format!("{t} {name}[{}]", components(ty)),
+    }
+}
+
+/// How a value of type `ty` declared by [`decl`] is passed.
+fn pass(name: &str, ty: Type) -> String {
+    match ty {
+        Type::Scalar | Type::Bool => format!("{name}[0]"),
+        Type::Mat3 | Type::Mat4 => format!("(const T (*)[{}]){name}", components(ty).isqrt()),
+        _ => name.to_string(),
+    }
+}
+
+/// A driver for the header: each line of standard input is a function's name and its inputs'
+/// bits (in the order of the parameters, matrices row by row); it prints the result's bits, or
+/// `null` where a try_ function wrote nothing.
+fn driver(spec: &Spec, header: &str, p: Precision, prefix: &str) -> String {
+    let (t, bits, fmt, parse) = match p {
+        Precision::F64 => ("double", "uint64_t", "PRIu64", "strtoull"),
+        Precision::F32 => ("float", "uint32_t", "PRIu32", "strtoul"),
+    };
+    let mut s = format!(
+        "#include <inttypes.h>\n#include <stdio.h>\n#include <stdlib.h>\n#include <string.h>\n\
+         #include \"{header}\"\n\ntypedef {t} T;\ntypedef {bits} B;\n\
+         static T get(char **at) {{ union {{ T f; B u; }} v; v.u = (B){parse}(*at, at, 10); return v.f; }}\n\
+         static void put(const T *x, int n) {{ for (int i = 0; i < n; i++) {{ union {{ T f; B u; }} v; v.f = x[i]; \
+         printf(i ? \" %\" {fmt} : \"%\" {fmt}, v.u); }} printf(\"\\n\"); }}\n\n\
+         int main(void) {{\n    static char line[1 << 16];\n    while (fgets(line, sizeof line, stdin)) {{\n        \
+         line[strcspn(line, \"\\n\")] = 0;\n        char *at = strchr(line, ' ');\n        if (at) *at++ = 0; else at = line + strlen(line);\n"
+    );
+    let mut first = true;
+    for e in spec.entries.iter().filter(|e| e.kind == EntryKind::Public) {
+        let mut names = vec![(e.name.clone(), false)];
+        if let Some(c) = &e.checked {
+            names.push((c.name.clone(), true));
+        }
+        for (name, checked) in names {
+            let _ = writeln!(
+                s,
+                "        {}if (strcmp(line, \"{name}\") == 0) {{",
+                if first { "" } else { "else " }
+            );
+            first = false;
+            for prm in &e.params {
+                let _ = writeln!(s, "            {};", decl("T", &prm.name, prm.ty));
+                let _ = writeln!(
+                    s,
+                    "            for (int i = 0; i < {}; i++) ((T *){})[i] = get(&at);",
+                    components(prm.ty),
+                    prm.name
+                );
+            }
+            let n = components(e.ret);
+            let _ = writeln!(s, "            {};", decl("T", "out", e.ret));
+            let mut args: Vec<String> = e.params.iter().map(|p| pass(&p.name, p.ty)).collect();
+            let scalar_ret = matches!(e.ret, Type::Scalar | Type::Bool);
+            let call = if checked {
+                args.push(if scalar_ret {
+                    "&out[0]".into()
+                } else {
+                    "out".into()
+                });
+                format!(
+                    "if ({prefix}{name}({})) put((const T *)out, {n}); else printf(\"null\\n\");",
+                    args.join(", ")
+                )
+            } else if scalar_ret {
+                format!("out[0] = {prefix}{name}({}); put(out, 1);", args.join(", "))
+            } else {
+                args.push("out".into());
+                format!(
+                    "{prefix}{name}({}); put((const T *)out, {n});",
+                    args.join(", ")
+                )
+            };
+            let _ = writeln!(s, "            {call}\n        }}");
+        }
+    }
+    s.push_str(
+        "        else { fprintf(stderr, \"unknown function %s\\n\", line); return 2; }\n    }\n    return 0;\n}\n",
+    );
+    s
+}
+
+/// The bits of a file's number in its scalar type.
+fn bits(x: f64, p: Precision) -> u64 {
+    match p {
+        Precision::F64 => x.to_bits(),
+        Precision::F32 => (x as f32).to_bits() as u64,
+    }
+}
+
+fn from_bits(b: u64, p: Precision) -> f64 {
+    match p {
+        Precision::F64 => f64::from_bits(b),
+        Precision::F32 => f32::from_bits(b as u32) as f64,
+    }
+}
+
+/// The flat values of a result in the shape of `like` (the expected value), or as a flat list
+/// where that has another number of components.
+fn shaped(flat: &[f64], like: &Value) -> Value {
+    fn fill(it: &mut std::slice::Iter<f64>, like: &Value) -> Value {
+        match like {
+            Value::List(items) => Value::List(items.iter().map(|i| fill(it, i)).collect()),
+            _ => Value::Number(vectors::Num(it.next().copied().unwrap_or(f64::NAN))),
+        }
+    }
+    if like.flat().len() == flat.len() && !matches!(like, Value::Null) {
+        fill(&mut flat.iter(), like)
+    } else if flat.len() == 1 && !matches!(like, Value::List(_)) {
+        Value::Number(vectors::Num(flat[0]))
+    } else {
+        Value::of_slice(flat)
+    }
+}
+
+/// The results of the compiled driver `exe` on every case of `v`.
+fn run_driver(exe: &Path, v: &Vectors, p: Precision) -> Vec<Value> {
+    let mut input = String::new();
+    for c in &v.cases {
+        input.push_str(&c.function);
+        let params = &v.functions[&c.function].params;
+        for name in params {
+            for x in c.inputs[name].flat() {
+                let _ = write!(input, " {}", bits(x, p));
+            }
+        }
+        input.push('\n');
+    }
+    let mut child = Command::new(exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", exe.display()));
+    let mut stdin = child.stdin.take().expect("stdin");
+    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
+    let out = child.wait_with_output().expect("the driver's output");
+    assert!(
+        out.status.success(),
+        "{} failed: {}",
+        exe.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    writer.join().expect("writer").expect("the driver's input");
+    let text = String::from_utf8(out.stdout).expect("UTF-8");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), v.cases.len(), "one line per case");
+    lines
+        .iter()
+        .zip(&v.cases)
+        .map(|(l, c)| {
+            if *l == "null" {
+                return Value::Null;
+            }
+            let flat: Vec<f64> = l
+                .split(' ')
+                .map(|b| from_bits(b.parse().expect("bits"), p))
+                .collect();
+            shaped(&flat, &c.expected)
+        })
+        .collect()
+}
+
+/// Whether two results are the same bit for bit (NaN payloads aside).
+fn same_bits(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Null, Value::Null) => true,
+        (Value::List(x), Value::List(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(a, b)| same_bits(a, b))
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            (x.0.is_nan() && y.0.is_nan()) || x.0.to_bits() == y.0.to_bits()
+        }
+        _ => false,
+    }
+}
+
+/// What running a header's driver against the matching vectors found: the cases that fail the
+/// file's comparison, and those whose result differs from the Rust function's bits.
+struct Outcome {
+    failures: Vec<String>,
+    differ: Vec<String>,
+    functions: usize,
+}
+
+/// The header `text` of `layout` and `p`, compiled into a driver at `opt`, on every case of
+/// `v`.
+fn run_header(
+    name: &str,
+    text: &str,
+    layout: Layout,
+    p: Precision,
+    opt: &str,
+    v: &Vectors,
+) -> Outcome {
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let dir = work_dir("c_export");
+    let prefix = c_prefix(layout, scalar_of(p));
+    let header = dir.join(format!("{name}.h"));
+    std::fs::write(&header, text).expect("write the header");
+    let src = dir.join(format!("{name}_driver.c"));
+    std::fs::write(&src, driver(&spec, &format!("{name}.h"), p, &prefix)).expect("write");
+    let exe = dir.join(format!("{name}{opt}"));
+    let (s, e) = (src.to_str().expect("UTF-8"), exe.to_str().expect("UTF-8"));
+    let strict = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+    compile(
+        "gcc",
+        &[&strict[..], &[opt, "-ffp-contract=off", s, "-o", e, "-lm"]].concat(),
+    );
+    let got = run_driver(&exe, v, p);
+    let mut out = Outcome {
+        failures: Vec::new(),
+        differ: Vec::new(),
+        functions: 0,
+    };
+    let mut functions = std::collections::BTreeSet::new();
+    for (c, g) in v.cases.iter().zip(&got) {
+        functions.insert(c.function.as_str());
+        let err = error_ulp(g, &c.expected, p);
+        // A NaN error (a result of the wrong kind) fails too.
+        if err.is_nan() || err > c.tolerance_ulp {
+            out.failures.push(format!(
+                "{} {:?}: error {err} ulp > {}; got {g:?}, expected {:?}",
+                c.function, c.inputs, c.tolerance_ulp, c.expected
+            ));
+        }
+        match (Generated { layout, p }).call(&c.function, &c.inputs) {
+            Some(r) if same_bits(g, &r) => {}
+            r => out.differ.push(format!(
+                "{} {:?}: C {g:?}, Rust {r:?}",
+                c.function, c.inputs
+            )),
+        }
+    }
+    out.functions = functions.len();
+    out
+}
+
+fn header_text(spec: &Spec, layout: Layout, scalar: Scalar) -> String {
+    let provenance = Provenance {
+        spec_file: spec.file.clone(),
+        command: format!(
+            "quatspec-gen emit --lang c --layout {} --scalar {}",
+            layout.name(),
+            scalar.name()
+        ),
+    };
+    let prefix = c_prefix(layout, scalar);
+    generate_c(
+        spec,
+        layout,
+        scalar,
+        &Selection::default(),
+        &provenance,
+        &prefix,
+    )
+}
+
+#[test]
+fn the_c_headers_compile_pass_the_vectors_and_equal_rust_bit_for_bit() {
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let dir = work_dir("c_export");
+    for layout in Layout::ALL {
+        for p in [Precision::F64, Precision::F32] {
+            let scalar = scalar_of(p);
+            let text = header_text(&spec, layout, scalar);
+            let name = format!("quatspec_{}_{}", layout.name(), scalar.name());
+            let header = dir.join(format!("{name}_alone.h"));
+            std::fs::write(&header, &text).expect("write the header");
+            let h = header.to_str().expect("a UTF-8 path");
+            // The header alone, under each of the issue's three compilers' flags.
+            let strict = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+            let obj = dir.join(format!("{name}.o"));
+            let o = obj.to_str().expect("a UTF-8 path");
+            compile(
+                "gcc",
+                &[&strict[..], &["-x", "c", "-c", h, "-o", o]].concat(),
+            );
+            compile(
+                "gcc",
+                &[
+                    &strict[..],
+                    &["-ffp-contract=off", "-x", "c", "-c", h, "-o", o],
+                ]
+                .concat(),
+            );
+            compile(
+                "g++",
+                &[
+                    "-std=c++17",
+                    "-Wall",
+                    "-Wextra",
+                    "-Werror",
+                    "-x",
+                    "c++",
+                    "-c",
+                    h,
+                    "-o",
+                    o,
+                ],
+            );
+            let v = vectors::generate(layout, p);
+            for opt in ["-O2", "-O0"] {
+                let what = format!("{name} at {opt}");
+                let out = run_header(&name, &text, layout, p, opt, &v);
+                assert!(
+                    out.failures.is_empty(),
+                    "{what}: {} cases fail:\n{}",
+                    out.failures.len(),
+                    out.failures.join("\n")
+                );
+                assert!(
+                    out.differ.is_empty(),
+                    "{what}: {} cases differ from Rust:\n{}",
+                    out.differ.len(),
+                    out.differ.join("\n")
+                );
+                // Every function of the API ran.
+                assert!(out.functions >= 32, "{what}: {} functions", out.functions);
+            }
+        }
+    }
+}
+
+/// A header with one operation wrong (a `+` of mul's made a `-`) fails mul's cases and differs
+/// from Rust there, and only there: the test above would catch such a printer.
+#[test]
+fn a_header_with_one_wrong_operation_fails() {
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let (layout, p) = (Layout::Sv, Precision::F64);
+    let text = header_text(&spec, layout, Scalar::F64);
+    let start = text
+        .find("quatspec_sv_f64_mul(const")
+        .expect("mul in the header");
+    let plus = start + text[start..].find(" + ").expect("a sum in mul");
+    let wrong = format!("{} - {}", &text[..plus], &text[plus + 3..]);
+    let out = run_header(
+        "quatspec_sv_f64_wrong",
+        &wrong,
+        layout,
+        p,
+        "-O2",
+        &vectors::generate(layout, p),
+    );
+    assert!(!out.failures.is_empty() && !out.differ.is_empty());
+    for f in out.failures.iter().chain(&out.differ) {
+        assert!(f.starts_with("mul "), "{f}");
+    }
+}
