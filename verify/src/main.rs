@@ -1,6 +1,6 @@
 //! `cargo run --release -p quatspec-verify [-- --impl NAME] [--cases N] [--json FILE]
 //! [--junit FILE] [--accuracy FILE]`: the audit of the generated code, or of another
-//! implementation.
+//! implementation; `quatspec-verify vectors ...`: the test vectors.
 
 use std::process::ExitCode;
 
@@ -9,6 +9,7 @@ use quatspec_verify::{adapters, junit, report, Options, Report, Status};
 
 const USAGE: &str = "\
 usage: quatspec-verify [--impl NAME] [--cases N] [--json FILE] [--junit FILE] [--accuracy FILE]
+       quatspec-verify vectors --layout sv|vs --scalar f32|f64 --out FILE.json
 
   --impl NAME      audit another implementation with the checks of the generated code:
                    glam-f32, glam-f64, nalgebra-f32 or nalgebra-f64
@@ -17,6 +18,9 @@ usage: quatspec-verify [--impl NAME] [--cases N] [--json FILE] [--junit FILE] [-
   --junit FILE     the same checks as JUnit XML, for a CI system to show
   --accuracy FILE  each generated function's worst error in ulp (the project keeps the run
                    with the default options in core/spec/accuracy.json)
+
+`vectors` writes the language-neutral test vectors of one layout and scalar type (see
+`quatspec-verify vectors --help`).
 
 Exits with 1 when a check of the code audited fails; a finding of the table alone does not.";
 
