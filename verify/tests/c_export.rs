@@ -418,3 +418,73 @@ fn a_header_with_one_wrong_operation_fails() {
         assert!(f.starts_with("mul "), "{f}");
     }
 }
+
+/// The README's C example: the header its command writes, the program as the README shows it,
+/// and the output the README says it prints.
+#[test]
+fn the_readme_c_example_prints_what_the_readme_says() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
+        .expect("README.md");
+    let start = readme.find("```c\n").expect("a C example in the README") + 5;
+    let program = &readme[start..start + readme[start..].find("```").expect("its end")];
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let selection = Selection {
+        functions: Some(
+            ["mul", "rotate", "to_rotation_matrix", "try_normalize"]
+                .map(String::from)
+                .to_vec(),
+        ),
+        ..Selection::default()
+    };
+    let command = "quatspec-gen emit --lang c --layout vs --scalar f64 --functions \
+                   mul,rotate,to_rotation_matrix,try_normalize --out quat.h";
+    assert!(readme.contains(&command.replace(
+        "quatspec-gen",
+        "cargo run -p quatspec-codegen --bin quatspec-gen --"
+    )));
+    let provenance = Provenance {
+        spec_file: spec.file.clone(),
+        command: command.into(),
+    };
+    let prefix = c_prefix(Layout::Vs, Scalar::F64);
+    let dir = work_dir("c_readme");
+    std::fs::write(
+        dir.join("quat.h"),
+        generate_c(
+            &spec,
+            Layout::Vs,
+            Scalar::F64,
+            &selection,
+            &provenance,
+            &prefix,
+        ),
+    )
+    .expect("write");
+    std::fs::write(dir.join("main.c"), program).expect("write");
+    let (src, exe) = (dir.join("main.c"), dir.join("main"));
+    let (s, e) = (src.to_str().expect("UTF-8"), exe.to_str().expect("UTF-8"));
+    compile(
+        "gcc",
+        &[
+            "-std=c99",
+            "-O2",
+            "-ffp-contract=off",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            s,
+            "-o",
+            e,
+            "-lm",
+        ],
+    );
+    let out = Command::new(&exe).output().expect("run the example");
+    let printed = String::from_utf8(out.stdout).expect("UTF-8");
+    let said = readme.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        said.contains(&format!("prints `{}`", printed.trim_end())),
+        "the README should say it prints `{}`",
+        printed.trim_end()
+    );
+}
