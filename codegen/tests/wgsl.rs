@@ -75,3 +75,17 @@ fn a_type_error_in_one_function_fails_validation() {
         "{e}"
     );
 }
+
+/// The README's WGSL snippet validates with the file it calls.
+#[test]
+fn the_readme_wgsl_snippet_validates() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
+        .expect("README.md");
+    let start = readme
+        .find("```wgsl\n")
+        .expect("a WGSL snippet in the README")
+        + 8;
+    let snippet = &readme[start..start + readme[start..].find("```").expect("its end")];
+    let text = format!("{}\n{snippet}", wgsl(Layout::Vs));
+    validate(&text).unwrap_or_else(|e| panic!("{e}"));
+}
