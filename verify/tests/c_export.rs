@@ -488,3 +488,61 @@ fn the_readme_c_example_prints_what_the_readme_says() {
         printed.trim_end()
     );
 }
+
+/// `out` may be the same array as an input: every input is read before a result is written.
+#[test]
+fn an_out_parameter_may_be_an_input() {
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let dir = work_dir("c_alias");
+    std::fs::write(dir.join("q.h"), header_text(&spec, Layout::Sv, Scalar::F64)).expect("write");
+    let program = r#"
+#include <stdio.h>
+#include <string.h>
+#include "q.h"
+static int same(const double *a, const double *b, int n) { return memcmp(a, b, n * sizeof *a) == 0; }
+int main(void) {
+    const double a0[4] = {0.3, -0.5, 0.7, 0.41}, b[4] = {-0.2, 0.6, 0.1, 0.77};
+    const double p0[3] = {1.5, -2.0, 0.25};
+    double a[4], p[3], want[4], wantp[3];
+    int bad = 0;
+    memcpy(a, a0, sizeof a); quatspec_sv_f64_mul(a0, b, want); quatspec_sv_f64_mul(a, b, a);
+    bad |= !same(a, want, 4);
+    memcpy(a, b, sizeof a); quatspec_sv_f64_mul(a0, b, want); quatspec_sv_f64_mul(a0, a, a);
+    bad |= !same(a, want, 4) << 1;
+    memcpy(p, p0, sizeof p); quatspec_sv_f64_rotate(a0, p0, wantp); quatspec_sv_f64_rotate(a0, p, p);
+    bad |= !same(p, wantp, 3) << 2;
+    memcpy(a, a0, sizeof a); quatspec_sv_f64_normalize(a0, want); quatspec_sv_f64_normalize(a, a);
+    bad |= !same(a, want, 4) << 3;
+    memcpy(a, a0, sizeof a); quatspec_sv_f64_try_normalize(a0, want); quatspec_sv_f64_try_normalize(a, a);
+    bad |= !same(a, want, 4) << 4;
+    memcpy(a, a0, sizeof a); quatspec_sv_f64_slerp_shortest(a0, b, 0.3, want); quatspec_sv_f64_slerp_shortest(a, b, 0.3, a);
+    bad |= !same(a, want, 4) << 5;
+    printf("%d\n", bad);
+    return 0;
+}
+"#;
+    std::fs::write(dir.join("alias.c"), program).expect("write");
+    let (src, exe) = (dir.join("alias.c"), dir.join("alias"));
+    let (s, e) = (src.to_str().expect("UTF-8"), exe.to_str().expect("UTF-8"));
+    compile(
+        "gcc",
+        &[
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            s,
+            "-o",
+            e,
+            "-lm",
+        ],
+    );
+    let out = Command::new(&exe).output().expect("run");
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout).trim(),
+        "0",
+        "bits of the results that differ"
+    );
+}
