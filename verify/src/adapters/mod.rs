@@ -1,4 +1,4 @@
-//! The peer libraries behind [`Api`](crate::code::Api): glam's `Quat` and `DQuat`, and
+//! The peer libraries behind [`crate::code::Api`]: glam's `Quat` and `DQuat`, and
 //! nalgebra's `UnitQuaternion<f32>` and `<f64>`, each function mapped to the library's own
 //! function of the same meaning, and the audit of an implementation by name (`--impl NAME`).
 
