@@ -41,6 +41,15 @@ pub const C_BITS: &str = "bits";
 /// The name of the f32 arc cosine kernel of the C header (after the file's prefix).
 pub const C_ACOS_F32: &str = "acos_f32";
 
+/// The names of the WGSL file's arc cosine, exponential and atan2 kernels (after the file's
+/// prefix): WGSL lets a GPU's built-ins be far less accurate (atan2 to 4096 ulp), so the file
+/// has its own.
+pub const WGSL_KERNELS: [(Func, &str); 3] = [
+    (Func::Acos, "f32_acos"),
+    (Func::Exp, "f32_exp"),
+    (Func::Atan2, "f32_atan2"),
+];
+
 /// A plan's body as statements of `dialect`, ending in the values of its outputs.
 pub struct Body {
     /// The statements, one a line, indented by four spaces.
@@ -418,13 +427,16 @@ impl Printer {
             Func::Max => "fmax",
         };
         match (self.dialect, self.scalar) {
-            (Dialect::Wgsl, _) => match f {
-                Func::Abs => "abs",
-                Func::Min => "min",
-                Func::Max => "max",
-                _ => base,
-            }
-            .to_string(),
+            (Dialect::Wgsl, _) => match WGSL_KERNELS.iter().find(|(k, _)| *k == f) {
+                Some((_, name)) => format!("{}{name}", self.prefix),
+                None => match f {
+                    Func::Abs => "abs",
+                    Func::Min => "min",
+                    Func::Max => "max",
+                    _ => base,
+                }
+                .to_string(),
+            },
             (Dialect::C, Scalar::F64) => base.to_string(),
             (Dialect::C, Scalar::F32) if f == Func::Acos => format!("{}{C_ACOS_F32}", self.prefix),
             (Dialect::C, Scalar::F32) => format!("{base}f"),

@@ -13,6 +13,149 @@ use crate::plan::{self, Plan};
 use crate::render::clike::{self, shape, Dialect};
 use crate::{sha256_hex, Provenance, Scalar, Selection, VERSION};
 
+/// The f32 arc cosine, exponential and atan2 of the file, `PREFIX` standing for its prefix.
+/// WGSL lets a GPU's built-in acos and atan2 be off by up to 4096 ulp and exp by 3 + 2|x|, and
+/// lavapipe's are off by hundreds near 0 and ±1; these take only multiplications, additions,
+/// a division or a square root, comparisons and ldexp, which WGSL requires to be correctly
+/// rounded (division to 2.5 ulp).
+///
+/// Their errors against the f64 functions, on a GPU, are what `cargo test -p quatspec-verify
+/// --features gpu --test wgsl_gpu` measures and bounds (under 1, 1 and 2.5 ulp on lavapipe).
+///
+/// acos: musl's acosf (MIT licence), under 1 ulp: π/2 - asin x for |x| < 1/2, asin from x + x³R(x²), R a rational
+/// function; 2 asin √((1 - |x|)/2) above, the square root split in two parts for x > 1/2, where
+/// the result is small. Its divisions fall on correction terms, so WGSL's division (to 2.5 ulp)
+/// moves the result by a fraction of an ulp. ±1 give 0 and π, |x| > 1 NaN.
+///
+/// exp: musl's expf (MIT licence), under 1 ulp: x = k ln 2 + r with ln 2 in two parts and
+/// |r| ≤ ln 2 / 2, e^r from a rational approximation, then ldexp (exact in WGSL); overflow to
+/// infinity at x ≥ 88.72, 0 at x ≤ -103.97. lavapipe's built-in exp is off by 48 ulp at
+/// x = 88.9 (WGSL allows 3 + 2|x| ulp).
+///
+/// atan2: the point folded into the first octant (t = lo/hi in [0, 1]); above tan(π/8),
+/// t = (lo - hi)/(lo + hi) from the components themselves and π/4 added; atan t by Cephes's
+/// atanf polynomial (|t| ≤ tan(π/8)); then π/2 - r where |y| > |x|, π - r where x < 0 (or is
+/// -0), each constant in two parts, and the sign of y. Zeros, infinities and NaN as C's atan2.
+const KERNELS: &str = "\
+// The f32 arc cosine, as musl's acosf computes it (see the generator's text/wgsl.rs).
+fn PREFIXf32_acos_r(z: f32) -> f32 {
+    let p = z * (1.6666586697e-1f + z * (-4.2743422091e-2f + z * -8.6563630030e-3f));
+    let q = 1.0 + z * -7.0662963390e-1f;
+    return p / q;
+}
+
+fn PREFIXf32_acos(x: f32) -> f32 {
+    let a = abs(x);
+    if a >= 1.0 {
+        if a == 1.0 {
+            return select(0.0f, 3.1415927f, x < 0.0);
+        }
+        return bitcast<f32>(0x7fc00000u | (bitcast<u32>(x) & 0u));
+    }
+    if a < 0.5 {
+        return 1.5707962513f - (x - (7.5497894159e-8f - x * PREFIXf32_acos_r(x * x)));
+    }
+    if x < 0.0 {
+        let z = (1.0 + x) * 0.5;
+        let s = sqrt(z);
+        let w = PREFIXf32_acos_r(z) * s - 7.5497894159e-8f;
+        return 2.0 * (1.5707962513f - (s + w));
+    }
+    let z = (1.0 - x) * 0.5;
+    let s = sqrt(z);
+    let df = bitcast<f32>(bitcast<u32>(s) & 0xfffff000u);
+    let c = (z - df * df) / (s + df);
+    let w = PREFIXf32_acos_r(z) * s + c;
+    return 2.0 * (df + w);
+}
+
+// The f32 exponential, as musl's expf computes it (see the generator's text/wgsl.rs).
+fn PREFIXf32_exp(x: f32) -> f32 {
+    let bx = bitcast<u32>(x);
+    let negative = (bx >> 31u) == 1u;
+    let hx = bx & 0x7fffffffu;
+    if hx >= 0x42aeac50u {
+        if hx > 0x7f800000u {
+            return x;
+        }
+        if hx >= 0x42b17218u && !negative {
+            return bitcast<f32>(0x7f800000u | (bx & 0u));
+        }
+        if negative && hx >= 0x42cff1b5u {
+            return 0.0;
+        }
+    }
+    var k = 0i;
+    var hi = x;
+    var lo = 0.0f;
+    var r = x;
+    if hx > 0x3eb17218u {
+        if hx > 0x3f851592u {
+            k = i32(1.4426950216f * x + select(0.5f, -0.5f, negative));
+        } else {
+            k = select(1i, -1i, negative);
+        }
+        let kf = f32(k);
+        hi = x - kf * 6.9314575195e-1f;
+        lo = kf * 1.4286067653e-6f;
+        r = hi - lo;
+    } else if hx <= 0x39000000u {
+        return 1.0 + x;
+    }
+    let xx = r * r;
+    let c = r - xx * (1.6666625440e-1f + xx * -2.7667332906e-3f);
+    let y = 1.0 + (r * c / (2.0 - c) - lo + hi);
+    if k == 0i {
+        return y;
+    }
+    return ldexp(y, k);
+}
+
+// The f32 atan2(y, x): the first octant's angle by Cephes's atanf, then unfolded (see the
+// generator's text/wgsl.rs).
+fn PREFIXf32_atan2(y: f32, x: f32) -> f32 {
+    let bx = bitcast<u32>(x);
+    let by = bitcast<u32>(y);
+    if (bx & 0x7fffffffu) > 0x7f800000u || (by & 0x7fffffffu) > 0x7f800000u {
+        return bitcast<f32>(0x7fc00000u | (bx & 0u));
+    }
+    let x_negative = (bx & 0x80000000u) != 0u;
+    let ax = abs(x);
+    let ay = abs(y);
+    let hi = max(ax, ay);
+    let lo = min(ax, ay);
+    var r: f32;
+    if hi == 0.0 {
+        r = 0.0;
+    } else if (bitcast<u32>(lo) & 0x7fffffffu) == 0x7f800000u {
+        r = 0.7853982f + -2.1855694e-8f;
+    } else {
+        var t = lo / hi;
+        var base_hi = 0.0f;
+        var base_lo = 0.0f;
+        if t > 0.41421357f {
+            t = (lo - hi) / (lo + hi);
+            base_hi = 0.7853982f;
+            base_lo = -2.1855694e-8f;
+        }
+        let z = t * t;
+        let p = (((0.0805374449538f * z - 0.138776856032f) * z + 0.199777106478f) * z
+            - 0.333329491539f) * z * t + t;
+        r = (base_hi + p) + base_lo;
+    }
+    if ay > ax {
+        r = (1.5707964f - r) + -4.371139e-8f;
+    }
+    if x_negative {
+        r = (3.1415927f - r) + -8.742278e-8f;
+    }
+    if (by & 0x80000000u) != 0u {
+        return -r;
+    }
+    return r;
+}
+";
+
 /// The default prefix of the functions' names: `quatspec_vs_`.
 pub fn default_prefix(layout: Layout) -> String {
     format!("quatspec_{}_", layout.name())
@@ -91,6 +234,8 @@ pub fn file(
             wgsl_type(ty)
         );
     }
+    out.push_str(&KERNELS.replace("PREFIX", prefix));
+    out.push('\n');
     out.push_str(&functions);
     out
 }
