@@ -1,6 +1,6 @@
 //! The WGSL output run on a GPU: every function of both layouts, in a compute shader per
 //! function, on the f32 test vectors' inputs, its results within the tolerance each case
-//! states. It runs on the adapter wgpu finds (Mesa's lavapipe, `mesa-vulkan-drivers`, on a
+//! states, except in the subnormal regime, where WGSL lets the GPU flush ([`FLUSHED`]). It runs on the adapter wgpu finds (Mesa's lavapipe, `mesa-vulkan-drivers`, on a
 //! machine without a GPU) with `cargo test -p quatspec-verify --features gpu --test wgsl_gpu`.
 //!
 //! Where no adapter exists the test fails and says so: it never passes without a GPU run.
@@ -217,26 +217,10 @@ fn shaped(flat: &[f64], like: &Value) -> Value {
     }
 }
 
-/// The functions whose results the GPU may take outside the vectors' tolerances, and why: WGSL
-/// lets an adapter's built-in functions be less accurate than the C library's (atan2 to 4096
-/// ulp, exp and log to a few ulp or an absolute error) and lets it flush subnormal numbers to
-/// zero, which the vectors' tolerances, derived for correctly rounded float functions and
-/// gradual underflow, do not allow for. On lavapipe these fail some cases; every other function
-/// must pass every case. A function of this list that passes every case fails the test too, so
-/// that the list says what the adapter does.
-const GPU_LIMITED: [(&str, &str); 5] = [
-    (
-        "exp",
-        "the adapter's exp, and subnormal results flushed to zero",
-    ),
-    ("log", "a subnormal argument flushed to zero"),
-    ("pow", "the adapter's atan2, exp and log"),
-    ("to_rotation_vector", "the adapter's atan2"),
-    (
-        "slerp_shortest",
-        "the adapter's acos (the Rust and C code have a kernel in f64)",
-    ),
-];
+/// The regime the GPU is not held to: WGSL lets an implementation flush subnormal numbers to
+/// zero (lavapipe does, for arguments and results), which the vectors' tolerances, derived for
+/// gradual underflow, do not allow for. Those cases are run and counted, not asserted.
+const FLUSHED: &str = "subnormal";
 
 #[test]
 fn the_wgsl_functions_match_the_vectors_on_the_gpu() {
@@ -245,7 +229,7 @@ fn the_wgsl_functions_match_the_vectors_on_the_gpu() {
     eprintln!("WGSL on {adapter}");
     let mut report = String::new();
     let mut failures = Vec::new();
-    let mut limited_failed: BTreeMap<&str, usize> = BTreeMap::new();
+    let (mut flushed, mut flushed_passed) = (0usize, 0usize);
     for layout in Layout::ALL {
         let prefix = wgsl_prefix(layout);
         let provenance = Provenance {
@@ -287,13 +271,15 @@ fn the_wgsl_functions_match_the_vectors_on_the_gpu() {
                         shaped(&flat, &c.expected)
                     };
                     let err = error_ulp(&got, &c.expected, Precision::F32);
+                    let within = !err.is_nan() && err <= c.tolerance_ulp;
+                    if c.regimes.iter().any(|r| r == FLUSHED) {
+                        flushed += 1;
+                        flushed_passed += usize::from(within);
+                        continue;
+                    }
                     worst = worst.max(err);
-                    if err.is_nan() || err > c.tolerance_ulp {
+                    if !within {
                         bad += 1;
-                        if let Some((f, _)) = GPU_LIMITED.iter().find(|(f, _)| *f == name) {
-                            *limited_failed.entry(f).or_default() += 1;
-                            continue;
-                        }
                         if bad <= 3 {
                             failures.push(format!(
                                 "{} {name} {:?} ({}): got {got:?}, expected {:?}, error {err} ulp > {}",
@@ -308,7 +294,7 @@ fn the_wgsl_functions_match_the_vectors_on_the_gpu() {
                 }
                 let _ = writeln!(
                     report,
-                    "{} {name:<26} {:>4} cases {bad:>4} failed, worst {worst:.3e} ulp",
+                    "{} {name:<26} {:>4} cases {bad:>4} failed, worst {worst:.3e} ulp (subnormal ones aside)",
                     layout.name(),
                     cases.len()
                 );
@@ -317,23 +303,15 @@ fn the_wgsl_functions_match_the_vectors_on_the_gpu() {
         assert!(ran >= 32, "{}: {ran} functions ran", layout.name());
     }
     eprintln!("{report}");
-    for (f, why) in GPU_LIMITED {
-        let n = limited_failed.get(f).copied().unwrap_or(0);
-        eprintln!("LIMITED BY THE ADAPTER: {f}: {n} cases outside the tolerance ({why})");
-    }
+    eprintln!(
+        "SUBNORMAL CASES, NOT ASSERTED (WGSL may flush subnormal numbers): {flushed_passed} of \
+         {flushed} within the tolerance on {adapter}"
+    );
+    assert!(flushed > 0, "the vectors have subnormal cases");
     assert!(
         failures.is_empty(),
         "on {adapter}:\n{report}\nfirst failures:\n{}",
         failures.join("\n")
-    );
-    let stale: Vec<&str> = GPU_LIMITED
-        .iter()
-        .map(|(f, _)| *f)
-        .filter(|f| !limited_failed.contains_key(f))
-        .collect();
-    assert!(
-        stale.is_empty(),
-        "on {adapter}, {stale:?} pass every case: take them off GPU_LIMITED"
     );
 }
 
@@ -380,5 +358,111 @@ fn a_wrong_wgsl_function_fails_on_the_gpu() {
         failed > cases.len() / 2,
         "{failed} of {} cases fail",
         cases.len()
+    );
+}
+
+/// The worst error in ulp of one of the WGSL file's kernels on the GPU against the f64 function,
+/// over `args` (one or two f32 arguments per case).
+fn kernel_error(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    library: &str,
+    call: &str,
+    arity: usize,
+    args: &[f32],
+    reference: impl Fn(&[f64]) -> f64,
+) -> f64 {
+    let read = |k: usize| format!("bitcast<f32>(input[i * {arity}u + {k}u])");
+    let xs: Vec<String> = (0..arity).map(read).collect();
+    let shader = format!(
+        "{library}\n@group(0) @binding(0) var<storage, read> input: array<u32>;\n\
+         @group(0) @binding(1) var<storage, read_write> output: array<u32>;\n\n\
+         @compute @workgroup_size(64)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {{\n    \
+         let i = id.x;\n    if i >= arrayLength(&output) {{\n        return;\n    }}\n    \
+         output[i] = bitcast<u32>({call}({}));\n}}\n",
+        xs.join(", ")
+    );
+    let input: Vec<u32> = args.iter().map(|x| x.to_bits()).collect();
+    let out = run(device, queue, &shader, &input, args.len() / arity);
+    let mut worst = 0.0f64;
+    for (k, w) in out.iter().enumerate() {
+        let a: Vec<f64> = args[k * arity..(k + 1) * arity]
+            .iter()
+            .map(|x| *x as f64)
+            .collect();
+        let want = reference(&a);
+        let got = f32::from_bits(*w) as f64;
+        let v = (want as f32).abs();
+        // The spacing of f32 at the exact value (the least subnormal's below the normal range).
+        let ulp = (f32::from_bits(v.to_bits() + 1) - v).max(f32::from_bits(1)) as f64;
+        worst = worst.max((got - want).abs() / ulp);
+    }
+    worst
+}
+
+/// The WGSL file's own acos, exp and atan2 on the GPU: within 1, 1 and 2.5 ulp of the f64
+/// functions on a sample spread over their domains (what the file's text/wgsl.rs states).
+#[test]
+fn the_wgsl_kernels_are_accurate_on_the_gpu() {
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let (device, queue, adapter) = gpu();
+    let layout = Layout::Vs;
+    let prefix = wgsl_prefix(layout);
+    let provenance = Provenance {
+        spec_file: spec.file.clone(),
+        command: String::new(),
+    };
+    let library = generate_wgsl(&spec, layout, &Selection::default(), &provenance, &prefix);
+    let n = 1 << 18;
+    // acos on [-1, 1], denser toward ±1 where it is steep.
+    let acos_args: Vec<f32> = (0..n)
+        .map(|k| {
+            let t = k as f64 / (n - 1) as f64 * 2.0 - 1.0;
+            (t.signum() * (1.0 - (1.0 - t.abs()).powi(3))) as f32
+        })
+        .collect();
+    let acos = kernel_error(
+        &device,
+        &queue,
+        &library,
+        &format!("{prefix}f32_acos"),
+        1,
+        &acos_args,
+        |a| a[0].acos(),
+    );
+    // exp from -87 to 88.7 (the normal results).
+    let exp_args: Vec<f32> = (0..n)
+        .map(|k| (-87.0 + 175.7 * k as f64 / (n - 1) as f64) as f32)
+        .collect();
+    let exp = kernel_error(
+        &device,
+        &queue,
+        &library,
+        &format!("{prefix}f32_exp"),
+        1,
+        &exp_args,
+        |a| a[0].exp(),
+    );
+    // atan2 around the circle, over 24 orders of magnitude of radius.
+    let atan2_args: Vec<f32> = (0..n)
+        .flat_map(|k| {
+            let angle = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            let r = 10f64.powf(-12.0 + 24.0 * ((k * 7919) % n) as f64 / n as f64);
+            [(r * angle.sin()) as f32, (r * angle.cos()) as f32]
+        })
+        .collect();
+    let atan2 = kernel_error(
+        &device,
+        &queue,
+        &library,
+        &format!("{prefix}f32_atan2"),
+        2,
+        &atan2_args,
+        |a| a[0].atan2(a[1]),
+    );
+    eprintln!("on {adapter}: acos {acos:.3} ulp, exp {exp:.3} ulp, atan2 {atan2:.3} ulp");
+    assert!(
+        acos <= 1.0 && exp <= 1.0 && atan2 <= 2.5,
+        "acos {acos}, exp {exp}, atan2 {atan2}"
     );
 }
