@@ -109,8 +109,9 @@ fn math_fn(f: Func, scalar: Scalar, backend: MathBackend) -> Vec<Item> {
     }
 }
 
-/// The name of `f` of `scalar` in `libm` (C's names: `log`, `fabs`, `sqrtf`).
-fn libm_name(f: Func, scalar: Scalar) -> String {
+/// The name of `f` of `scalar` in `libm`, which are C's names (`log`, `fabs`, `sqrtf`): the C
+/// back end calls them by these names too.
+pub(crate) fn libm_name(f: Func, scalar: Scalar) -> String {
     let base = match f {
         Func::Sqrt => "sqrt",
         Func::Sin => "sin",

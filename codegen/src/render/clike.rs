@@ -412,34 +412,18 @@ impl Printer {
     /// The name of the float function `f`: math.h's (`sqrt`, `sqrtf`; the f32 arc cosine is
     /// the header's kernel, as in Rust) or WGSL's built-in.
     fn func(&self, f: Func) -> String {
-        let base = match f {
-            Func::Sqrt => "sqrt",
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Exp => "exp",
-            Func::Ln => "log",
-            Func::Abs => "fabs",
-            Func::Acos => "acos",
-            Func::Atan => "atan",
-            Func::Atan2 => "atan2",
-            Func::Powf => "pow",
-            Func::Min => "fmin",
-            Func::Max => "fmax",
-        };
         match (self.dialect, self.scalar) {
             (Dialect::Wgsl, _) => match WGSL_KERNELS.iter().find(|(k, _)| *k == f) {
                 Some((_, name)) => format!("{}{name}", self.prefix),
+                // WGSL's built-ins have the spec's names, but for ln and powf.
                 None => match f {
-                    Func::Abs => "abs",
-                    Func::Min => "min",
-                    Func::Max => "max",
-                    _ => base,
-                }
-                .to_string(),
+                    Func::Ln => "log".to_string(),
+                    Func::Powf => "pow".to_string(),
+                    _ => f.name().to_string(),
+                },
             },
-            (Dialect::C, Scalar::F64) => base.to_string(),
             (Dialect::C, Scalar::F32) if f == Func::Acos => format!("{}{C_ACOS_F32}", self.prefix),
-            (Dialect::C, Scalar::F32) => format!("{base}f"),
+            (Dialect::C, _) => crate::math::libm_name(f, self.scalar),
         }
     }
 
