@@ -377,8 +377,9 @@ impl serde_json::ser::Formatter for Lines {
 }
 
 /// An f64 as the report spells it: a JSON number where it is finite, else `"NaN"`, `"inf"` or
-/// `"-inf"`.
-struct Float(f64);
+/// `"-inf"`. The test vectors' files spell their numbers so too.
+#[derive(Clone, Copy, Debug)]
+pub struct Float(pub f64);
 
 impl Serialize for Float {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {

@@ -9,8 +9,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use serde::de::{self, Deserializer, Visitor};
-use serde::{Deserialize, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
 use super::exact::Precision;
 
@@ -36,61 +35,8 @@ pub enum Value {
     List(Vec<Value>),
 }
 
-/// A number that may be "NaN", "inf" or "-inf".
-#[derive(Clone, Copy, Debug)]
-pub struct Num(pub f64);
-
-impl Serialize for Num {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let x = self.0;
-        if x.is_finite() {
-            s.serialize_f64(x)
-        } else if x.is_nan() {
-            s.serialize_str("NaN")
-        } else if x > 0.0 {
-            s.serialize_str("inf")
-        } else {
-            s.serialize_str("-inf")
-        }
-    }
-}
-
-impl<'de> Deserialize<'de> for Num {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Num, D::Error> {
-        d.deserialize_any(NumVisitor)
-    }
-}
-
-struct NumVisitor;
-
-impl Visitor<'_> for NumVisitor {
-    type Value = Num;
-
-    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        f.write_str("a number, \"NaN\", \"inf\" or \"-inf\"")
-    }
-
-    fn visit_f64<E: de::Error>(self, x: f64) -> Result<Num, E> {
-        Ok(Num(x))
-    }
-
-    fn visit_u64<E: de::Error>(self, x: u64) -> Result<Num, E> {
-        Ok(Num(x as f64))
-    }
-
-    fn visit_i64<E: de::Error>(self, x: i64) -> Result<Num, E> {
-        Ok(Num(x as f64))
-    }
-
-    fn visit_str<E: de::Error>(self, s: &str) -> Result<Num, E> {
-        match s {
-            "NaN" => Ok(Num(f64::NAN)),
-            "inf" => Ok(Num(f64::INFINITY)),
-            "-inf" => Ok(Num(f64::NEG_INFINITY)),
-            _ => Err(E::invalid_value(de::Unexpected::Str(s), &self)),
-        }
-    }
-}
+/// A number that may be "NaN", "inf" or "-inf", as the audit's report writes it.
+pub use quatspec_core::report::Float as Num;
 
 impl Value {
     /// Every number, in order.
