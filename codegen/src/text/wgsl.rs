@@ -2,10 +2,11 @@
 //! comment, in f32 over `vec4<f32>` (the layout's order), `vec3<f32>` and `mat3x3<f32>`, from
 //! the same plans as the Rust module.
 
+use std::collections::BTreeSet;
 use std::fmt::Write;
 
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{Entry, EntryKind, Spec, Type};
+use quatspec_core::model::{Entry, EntryKind, Func, Spec, Type};
 
 use crate::docs::{checked_doc, function_doc, Target};
 use crate::function::EntryGraphs;
@@ -36,7 +37,11 @@ use crate::{sha256_hex, Provenance, Scalar, Selection, VERSION};
 /// t = (lo - hi)/(lo + hi) from the components themselves and π/4 added; atan t by Cephes's
 /// atanf polynomial (|t| ≤ tan(π/8)); then π/2 - r where |y| > |x|, π - r where x < 0 (or is
 /// -0), each constant in two parts, and the sign of y. Zeros, infinities and NaN as C's atan2.
-const KERNELS: &str = "\
+/// The kernels, each with the function it stands for (see above).
+const KERNELS: [(Func, &str); 3] = [
+    (
+        Func::Acos,
+        "\
 // The f32 arc cosine, as musl's acosf computes it (see the generator's text/wgsl.rs).
 fn PREFIXf32_acos_r(z: f32) -> f32 {
     let p = z * (1.6666586697e-1f + z * (-4.2743422091e-2f + z * -8.6563630030e-3f));
@@ -68,7 +73,11 @@ fn PREFIXf32_acos(x: f32) -> f32 {
     let w = PREFIXf32_acos_r(z) * s + c;
     return 2.0 * (df + w);
 }
-
+",
+    ),
+    (
+        Func::Exp,
+        "\
 // The f32 exponential, as musl's expf computes it (see the generator's text/wgsl.rs).
 fn PREFIXf32_exp(x: f32) -> f32 {
     let bx = bitcast<u32>(x);
@@ -110,7 +119,11 @@ fn PREFIXf32_exp(x: f32) -> f32 {
     }
     return ldexp(y, k);
 }
-
+",
+    ),
+    (
+        Func::Atan2,
+        "\
 // The f32 atan2(y, x): the first octant's angle by Cephes's atanf, then unfolded (see the
 // generator's text/wgsl.rs).
 fn PREFIXf32_atan2(y: f32, x: f32) -> f32 {
@@ -154,7 +167,9 @@ fn PREFIXf32_atan2(y: f32, x: f32) -> f32 {
     }
     return r;
 }
-";
+",
+    ),
+];
 
 /// The default prefix of the functions' names: `quatspec_vs_`.
 pub fn default_prefix(layout: Layout) -> String {
@@ -202,6 +217,8 @@ pub fn file(
         accuracy: None,
     };
     let mut structs: Vec<Type> = Vec::new();
+    // The float functions the selected functions call: the kernels among them are written.
+    let mut funcs: BTreeSet<Func> = BTreeSet::new();
     let mut functions = String::new();
     for (i, e) in spec.entries.iter().enumerate() {
         if e.kind != EntryKind::Public || !selection.holds(e) {
@@ -210,6 +227,7 @@ pub fn file(
         let graphs = EntryGraphs::of(spec, i, layout);
         let x = &graphs.body;
         let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, Scalar::F32);
+        funcs.extend(body.funcs());
         let doc = wgsl_doc(function_doc(spec, e, body.ops(), target));
         functions.push_str(&function(e, &doc, &body, prefix));
         functions.push('\n');
@@ -218,6 +236,7 @@ pub fn file(
                 continue;
             }
             let guard = plan::plan(&g.graph, &g.outputs, &e.params, layout, Scalar::F32);
+            funcs.extend(guard.funcs());
             let doc = wgsl_doc(checked_doc(e, c, guard.ops(), target));
             if !structs.contains(&e.ret) {
                 structs.push(e.ret);
@@ -234,8 +253,12 @@ pub fn file(
             wgsl_type(ty)
         );
     }
-    out.push_str(&KERNELS.replace("PREFIX", prefix));
-    out.push('\n');
+    for (f, text) in KERNELS {
+        if funcs.contains(&f) {
+            out.push_str(&text.replace("PREFIX", prefix));
+            out.push('\n');
+        }
+    }
     out.push_str(&functions);
     out
 }
