@@ -11,6 +11,7 @@
 //! documents, the rustdoc of each function among them, are [`docs`]'s.
 
 pub mod ast;
+pub mod batch;
 pub mod docs;
 mod function;
 pub mod lanes;
@@ -114,6 +115,8 @@ pub struct Selection {
     pub table: bool,
     /// Only the scalar form of every function: no SSE2 body for lane forms ([`lanes`]).
     pub scalar_only: bool,
+    /// The batch functions over slices ([`batch`]) of the functions the module holds.
+    pub batch: bool,
 }
 
 /// Generates the text of one module: header, math shims, public functions, `table` module.
@@ -249,6 +252,7 @@ pub fn generate_crate(spec: &Spec) -> Vec<(String, Module)> {
         functions: None,
         table: true,
         scalar_only: false,
+        batch: true,
     };
     // The committed measurements are of the project's spec only.
     let accuracy = is_project_spec(spec)
@@ -336,6 +340,7 @@ mod tests {
             functions: None,
             table: true,
             scalar_only: false,
+            batch: true,
         };
         for layout in Layout::ALL {
             for scalar in Scalar::ALL {

@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use quatspec_core::model::{Entry, EntryKind, Func};
 
 use crate::function::{function_from, EntryGraphs};
-use crate::{ast, docs, math, Job, OpCount, Selection};
+use crate::{ast, batch, docs, math, Job, OpCount, Selection};
 
 /// The syntax tree of a module's body, and its functions' operation counts, with the
 /// expansions of the layout's entries by index (`graphs`), filled as they are first needed.
@@ -48,6 +48,13 @@ pub(crate) fn tree(
                 items.push(f.item);
             }
         }
+    }
+    if selection.batch {
+        let names: Vec<String> = summary
+            .iter()
+            .map(|(n, _): &(String, OpCount)| n.clone())
+            .collect();
+        items.extend(batch::items(spec, scalar, &names));
     }
     let mut file_items: Vec<syn::Item> =
         math::module(&funcs, scalar, backend).into_iter().collect();

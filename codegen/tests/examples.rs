@@ -82,6 +82,7 @@ fn selection(scalar_only: bool) -> Selection {
         functions: None,
         table: true,
         scalar_only,
+        batch: false,
     }
 }
 
@@ -492,6 +493,7 @@ fn generating_the_project_spec_twice_gives_identical_text() {
             functions: None,
             table: true,
             scalar_only: false,
+            batch: false,
         };
         let mut modules: Vec<(String, Module)> = Vec::new();
         for scalar in Scalar::ALL.iter().rev() {

@@ -149,6 +149,7 @@ fn accepted_mutants_compile() {
         functions: None,
         table: true,
         scalar_only: false,
+        batch: false,
     };
     let generate = |spec: &quatspec_core::Spec| {
         generate_module(

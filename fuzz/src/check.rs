@@ -32,6 +32,7 @@ pub fn check(bytes: &[u8]) -> Result<(), String> {
         functions: None,
         table: true,
         scalar_only: false,
+        batch: false,
     };
     for layout in Layout::ALL {
         for scalar in Scalar::ALL {

@@ -435,6 +435,7 @@ fn emit(opts: &Options, args: &[String]) -> Result<(), Failure> {
         functions: opts.functions.clone(),
         table: false,
         scalar_only: opts.scalar_only,
+        batch: false,
     };
     let words: Vec<String> = args.iter().map(|a| shell_word(a)).collect();
     let provenance = Provenance {
