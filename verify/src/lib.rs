@@ -22,6 +22,7 @@ pub mod code;
 pub mod conditions;
 pub mod convention;
 pub mod exact;
+pub mod html;
 pub mod junit;
 mod layout_proofs;
 mod numeric;

@@ -1,14 +1,15 @@
 //! `cargo run --release -p quatspec-verify [-- --impl NAME] [--cases N] [--json FILE]
-//! [--junit FILE] [--accuracy FILE]`: the audit of the generated code, or of another
+//! [--junit FILE] [--accuracy FILE] [--html FILE]`: the audit of the generated code, or of another
 //! implementation; `quatspec-verify vectors ...`: the test vectors.
 
 use std::process::ExitCode;
 
 use quatspec_core::accuracy::Accuracy;
-use quatspec_verify::{adapters, junit, report, Options, Report, Status};
+use quatspec_verify::{adapters, html, junit, report, Options, Report, Status};
 
 const USAGE: &str = "\
 usage: quatspec-verify [--impl NAME] [--cases N] [--json FILE] [--junit FILE] [--accuracy FILE]
+                       [--html FILE]
        quatspec-verify vectors --layout sv|vs --scalar f32|f64 --out FILE.json
 
   --impl NAME      audit another implementation with the checks of the generated code:
@@ -18,6 +19,8 @@ usage: quatspec-verify [--impl NAME] [--cases N] [--json FILE] [--junit FILE] [-
   --junit FILE     the same checks as JUnit XML, for a CI system to show
   --accuracy FILE  each generated function's worst error in ulp (the project keeps the run
                    with the default options in core/spec/accuracy.json)
+  --html FILE      the audit as one self-contained HTML page: each row's formulas, checks
+                   and findings in both layouts, and the plots of the errors
 
 `vectors` writes the language-neutral test vectors of one layout and scalar type (see
 `quatspec-verify vectors --help`).
@@ -31,6 +34,7 @@ struct Args {
     json: Option<String>,
     junit: Option<String>,
     accuracy: Option<String>,
+    html: Option<String>,
 }
 
 fn args() -> Result<Option<Args>, String> {
@@ -40,6 +44,7 @@ fn args() -> Result<Option<Args>, String> {
         json: None,
         junit: None,
         accuracy: None,
+        html: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -64,6 +69,7 @@ fn args() -> Result<Option<Args>, String> {
             "--json" => out.json = Some(value("a file name")?),
             "--junit" => out.junit = Some(value("a file name")?),
             "--accuracy" => out.accuracy = Some(value("a file name")?),
+            "--html" => out.html = Some(value("a file name")?),
             "-h" | "--help" => return Ok(None),
             other => return Err(format!("unknown argument `{other}` (try --help)")),
         }
@@ -100,6 +106,8 @@ fn main() -> ExitCode {
     };
     let start = std::time::Instant::now();
     let spec_sha256 = quatspec_core::sha256::sha256_hex(spec.source.as_bytes());
+    // The page is built from the checks as the audit produced them (`quatspec_verify::html`).
+    let mut page = None;
     let report = match &args.implementation {
         None => {
             let report = Report {
@@ -127,6 +135,9 @@ fn main() -> ExitCode {
             );
             println!();
             print!("{}", report::table(&report.checks));
+            if args.html.is_some() {
+                page = Some(html::build(&spec, &report.checks, None));
+            }
             report
         }
         Some(name) => {
@@ -150,6 +161,9 @@ fn main() -> ExitCode {
             print!("{}", report::comparison(&a.checks, &a.ours));
             println!();
             print!("{}", report::not_applicable(&a.checks));
+            if args.html.is_some() {
+                page = Some(html::build(&spec, &[], Some(&a)));
+            }
             Report {
                 spec_sha256,
                 implementation: Some(a.name.to_string()),
@@ -185,6 +199,18 @@ fn main() -> ExitCode {
                 .then(|| Accuracy::of(checks).to_json()),
         ),
     ];
+    let wrote = args.html.as_ref().zip(page.as_ref()).map(|(f, p)| {
+        format!(
+            "wrote {f}: {} bytes, {} plots, {} formulas ({} shown as LaTeX source), {:.2} s in \
+             all",
+            p.html.len(),
+            p.plots,
+            p.formulas,
+            p.unrendered,
+            start.elapsed().as_secs_f64()
+        )
+    });
+    let files = files.into_iter().chain([(args.html, page.map(|p| p.html))]);
     for (file, text) in files {
         if let (Some(f), Some(text)) = (file, text) {
             if let Err(e) = std::fs::write(&f, text) {
@@ -192,6 +218,9 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
         }
+    }
+    if let Some(w) = wrote {
+        println!("{w}");
     }
     if quatspec_verify::any_failed(checks) {
         ExitCode::FAILURE
