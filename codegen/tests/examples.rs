@@ -493,7 +493,7 @@ fn generating_the_project_spec_twice_gives_identical_text() {
             functions: None,
             table: true,
             scalar_only: false,
-            batch: false,
+            batch: true,
         };
         let mut modules: Vec<(String, Module)> = Vec::new();
         for scalar in Scalar::ALL.iter().rev() {
