@@ -1,6 +1,6 @@
 //! The batch functions of a module (`mul_slice`, `rotate_many`, ...): each a loop over slices
 //! that calls a generated function for every element, so that each result is that function's
-//! bit for bit. Which exist, and the shape of their parameters, is data ([`BATCHES`]); their
+//! bit for bit. Which exist, and the shape of their parameters, is data (`BATCHES`); their
 //! element functions come from the spec.
 
 use quote::{format_ident, quote};
