@@ -76,14 +76,14 @@ fn a_type_error_in_one_function_fails_validation() {
     );
 }
 
-/// The README's WGSL snippet validates with the file it calls.
+/// The WGSL snippet of `codegen/EXPORT.md` validates with the file it calls.
 #[test]
-fn the_readme_wgsl_snippet_validates() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
-        .expect("README.md");
+fn the_documented_wgsl_snippet_validates() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/EXPORT.md"))
+        .expect("codegen/EXPORT.md");
     let start = readme
         .find("```wgsl\n")
-        .expect("a WGSL snippet in the README")
+        .expect("a WGSL snippet in codegen/EXPORT.md")
         + 8;
     let snippet = &readme[start..start + readme[start..].find("```").expect("its end")];
     let text = format!("{}\n{snippet}", wgsl(Layout::Vs));

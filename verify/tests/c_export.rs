@@ -419,13 +419,17 @@ fn a_header_with_one_wrong_operation_fails() {
     }
 }
 
-/// The README's C example: the header its command writes, the program as the README shows it,
-/// and the output the README says it prints.
+/// The C example of `codegen/EXPORT.md`: the header its command writes, the program as it
+/// shows it, and the output it says the program prints.
 #[test]
-fn the_readme_c_example_prints_what_the_readme_says() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
-        .expect("README.md");
-    let start = readme.find("```c\n").expect("a C example in the README") + 5;
+fn the_documented_c_example_prints_what_the_document_says() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../codegen/EXPORT.md"))
+            .expect("codegen/EXPORT.md");
+    let start = readme
+        .find("```c\n")
+        .expect("a C example in codegen/EXPORT.md")
+        + 5;
     let program = &readme[start..start + readme[start..].find("```").expect("its end")];
     let spec = quatspec_core::project_spec().expect("the project's spec");
     let selection = Selection {
@@ -484,7 +488,7 @@ fn the_readme_c_example_prints_what_the_readme_says() {
     let said = readme.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(
         said.contains(&format!("prints `{}`", printed.trim_end())),
-        "the README should say it prints `{}`",
+        "codegen/EXPORT.md should say it prints `{}`",
         printed.trim_end()
     );
 }
