@@ -186,6 +186,32 @@ pub struct Convention {
     pub matrix: Option<MatrixSide>,
 }
 
+impl Convention {
+    /// Each convention as a report shows it: what the probe looks at, and the name it found
+    /// (`None` where the implementation cannot show it).
+    pub fn rows(&self) -> [(&'static str, Option<&'static str>); 5] {
+        [
+            (
+                "layout (where identity() puts the 1)",
+                self.layout.map(|l| l.name()),
+            ),
+            ("product (i ⊗ j = k or -k)", self.product.map(|p| p.name())),
+            (
+                "rotation (a quarter turn about z on e_x)",
+                self.rotation.map(|r| r.name()),
+            ),
+            (
+                "frame of ω (in derivative)",
+                self.omega_frame.map(|f| f.name()),
+            ),
+            (
+                "matrix (rotate(q, p) = m p, p a column or a row)",
+                self.matrix.map(|m| m.name()),
+            ),
+        ]
+    }
+}
+
 /// The product convention of [`Convention`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -95,28 +95,8 @@ pub fn convention(c: &Convention) -> String {
         v.unwrap_or("not shown (a function it needs is left out, or neither prediction held)")
     };
     let mut s = String::from("Conventions its functions show:\n");
-    for (what, value) in [
-        (
-            "layout (where identity() puts the 1)",
-            name(c.layout.map(|l| l.name())),
-        ),
-        (
-            "product (i ⊗ j = k or -k)",
-            name(c.product.map(|p| p.name())),
-        ),
-        (
-            "rotation (a quarter turn about z on e_x)",
-            name(c.rotation.map(|r| r.name())),
-        ),
-        (
-            "frame of ω (in derivative)",
-            name(c.omega_frame.map(|f| f.name())),
-        ),
-        (
-            "matrix (rotate(q, p) = m p, p a column or a row)",
-            name(c.matrix.map(|m| m.name())),
-        ),
-    ] {
+    for (what, value) in c.rows() {
+        let value = name(value);
         let _ = writeln!(s, "  {what:<50} {value}");
     }
     s

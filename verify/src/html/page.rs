@@ -267,28 +267,8 @@ fn implementation(o: &mut Out, a: &Audited) {
         escape(a.name),
         escape(a.name)
     );
-    for (what, value) in [
-        (
-            "layout (where identity() puts the 1)",
-            shown(c.layout.map(|l| l.name())),
-        ),
-        (
-            "product (i ⊗ j = k or −k)",
-            shown(c.product.map(|p| p.name())),
-        ),
-        (
-            "rotation (a quarter turn about z on eₓ)",
-            shown(c.rotation.map(|r| r.name())),
-        ),
-        (
-            "frame of ω (in derivative)",
-            shown(c.omega_frame.map(|f| f.name())),
-        ),
-        (
-            "matrix (rotate(q, p) = m p, p a column or a row)",
-            shown(c.matrix.map(|m| m.name())),
-        ),
-    ] {
+    for (what, value) in c.rows() {
+        let value = shown(value);
         let _ = write!(
             o.s,
             "<tr><td>{}</td><td>{}</td></tr>",
