@@ -14,16 +14,7 @@ use quatspec_core::model::{CmpOp, Func, Type, TypeConst};
 use crate::plan::{Arith, Logic, Name, PExpr, PStmt, Plan, Region, Unpack, ValType, Written};
 use crate::Scalar;
 
-// The precedence levels of the expressions written, loosest first; as in Rust, except that
-// both languages bind `&` and `|` more loosely than comparisons, which the printer
-// parenthesizes as operands of `&` and `|` in any case.
-const OR: u8 = 1;
-const AND: u8 = 2;
-const CMP: u8 = 3;
-const ADD: u8 = 4;
-const MUL: u8 = 5;
-const UNARY: u8 = 6;
-const ATOM: u8 = 7;
+use super::prec::{ADD, AND, ATOM, CMP, MUL, OR, UNARY};
 
 /// The target language of a printer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -13,6 +13,19 @@ use crate::{ast, Scalar};
 
 pub use lanes::LaneOps;
 
+/// The precedence levels of the expressions the renderers write, loosest first: Rust's, which
+/// C's and WGSL's are where the renderers rely on them (both parenthesize a comparison beside
+/// `&` and `|`).
+pub(crate) mod prec {
+    pub const OR: u8 = 1;
+    pub const AND: u8 = 2;
+    pub const CMP: u8 = 3;
+    pub const ADD: u8 = 4;
+    pub const MUL: u8 = 5;
+    pub const UNARY: u8 = 6;
+    pub const ATOM: u8 = 7;
+}
+
 /// The Rust type of a value of type `ty` in `scalar`'s code.
 pub fn rust_type(ty: Type, scalar: Scalar) -> syn::Type {
     let t = || ast::ty(scalar.name());

@@ -15,14 +15,7 @@ use crate::plan::{
 };
 use crate::Scalar;
 
-// Rust's precedence levels of the expressions written, loosest first.
-const OR: u8 = 1;
-const AND: u8 = 2;
-const CMP: u8 = 3;
-const ADD: u8 = 4;
-const MUL: u8 = 5;
-const UNARY: u8 = 6;
-const ATOM: u8 = 7;
+use super::prec::{ADD, AND, ATOM, CMP, MUL, OR, UNARY};
 
 /// The statements and the value of a function's result of type `ty`, with a trailing binding
 /// folded (a trailing branch returns the result from each arm).
