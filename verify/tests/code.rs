@@ -327,8 +327,9 @@ fn the_checks_catch_the_tables_literal_formulas_and_plausible_bugs() {
     assert_eq!((c.lhs.len(), c.rhs.len()), (4, 4));
 }
 
-/// An implementation with only a product (and the identity): every check that needs more is
-/// not applicable, naming what it lacks, and the product's own checks run.
+/// An implementation with only a product (and the identity): the probe shows its layout and
+/// product and nothing else, every check that needs more is not applicable, naming what it
+/// lacks, and the product's own checks run.
 struct OnlyMul;
 
 impl Api for OnlyMul {
@@ -345,6 +346,10 @@ impl Api for OnlyMul {
 
 #[test]
 fn a_function_left_out_makes_its_checks_not_applicable_never_passed() {
+    let c = quatspec_verify::convention::detect::<OnlyMul>();
+    assert_eq!(c.layout, Some(Layout::Sv));
+    assert_eq!(c.product, Some(quatspec_verify::Product::Hamilton));
+    assert_eq!((c.rotation, c.omega_frame, c.matrix), (None, None, None));
     let checks = code::checks_of::<OnlyMul>(&options(100));
     let mul_ref = checks
         .iter()

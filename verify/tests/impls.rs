@@ -115,29 +115,6 @@ fn the_probe_names_each_implementations_conventions() {
     );
 }
 
-/// An implementation with only a product: its layout and product show, nothing else does.
-struct OnlyMul;
-
-impl Api for OnlyMul {
-    const NAME: &'static str = "only mul";
-    const SCALAR: Scalar = Scalar::F64;
-    const LAYOUT: Layout = Layout::Sv;
-    fn identity() -> Q {
-        SvF64::identity()
-    }
-    fn mul(a: Q, b: Q) -> Q {
-        SvF64::mul(a, b)
-    }
-}
-
-#[test]
-fn the_probe_names_only_what_the_functions_show() {
-    let c = detect::<OnlyMul>();
-    assert_eq!(c.layout, Some(Layout::Sv));
-    assert_eq!(c.product, Some(Product::Hamilton));
-    assert_eq!((c.rotation, c.omega_frame, c.matrix), (None, None, None));
-}
-
 /// `vs::f64` with one plausible bug each: `SIGN` flips one component of the product, `HALF`
 /// takes the angle for the half angle in from_axis_angle, `TRANSPOSED` returns the rotation
 /// matrix transposed, `LONG` makes slerp_shortest take the long way (the plain slerp).
