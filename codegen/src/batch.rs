@@ -1,14 +1,23 @@
-//! The batch functions of a module (`mul_slice`, `rotate_many`, ...): each a loop over slices
-//! that calls a generated function for every element, so that each result is that function's
-//! bit for bit. Which exist, and the shape of their parameters, is data (`BATCHES`); their
-//! element functions come from the spec.
+//! The batch functions of a module (`mul_slice`, `rotate_many`, ...): for every element, the
+//! result of a generated function, bit for bit. Which exist, and the shape of their parameters,
+//! is data (`BATCHES`); their element functions come from the spec.
+//!
+//! Where the element function's plan has a vector form ([`crate::render::wide`]), the batch
+//! function runs it on x86-64 over as many elements as a register holds (four `f32`, two
+//! `f64`), in a structure of arrays: one vector per component, loaded from L elements at once.
+//! The lanes that take an `unlikely` arm, and the elements of the tail, are computed by the
+//! element function itself. Elsewhere, and for the other functions, it is a loop over the
+//! element function.
 
 use quote::{format_ident, quote};
 
-use quatspec_core::model::Spec;
+use quatspec_core::layout::Layout;
+use quatspec_core::model::{Param, Spec, Type};
 
-use crate::render::rust_type;
-use crate::{ast, Scalar};
+use crate::function::EntryGraphs;
+use crate::plan::{self, Plan, Unpack};
+use crate::render::{rust_type, wide::Kernel};
+use crate::{ast, render, Scalar};
 
 /// How a batch function takes a parameter of its element function.
 #[derive(Clone, Copy)]
@@ -47,8 +56,8 @@ const BATCHES: [Batch; 6] = [
         element: "rotate",
         takes: &[Takes::Once, Takes::Each],
         note: "One rotation, many points. The API allows building the matrix once, within a \
-               documented bound of `rotate`; this calls `rotate` for every point, so the bound \
-               is 0: each result is `rotate(q, p[i])` bit for bit.",
+               documented bound of `rotate`; this computes `rotate` for every point, with `q` in \
+               every lane, so the bound is 0: each result is `rotate(q, p[i])` bit for bit.",
     },
     Batch {
         name: "normalize_slice",
@@ -70,20 +79,50 @@ const BATCHES: [Batch; 6] = [
     },
 ];
 
-/// The batch functions whose element function is in `generated`, in [`BATCHES`]' order.
-pub(crate) fn items(spec: &Spec, scalar: Scalar, generated: &[String]) -> Vec<syn::Item> {
-    BATCHES
+/// The batch functions whose element function is in `generated`, in [`BATCHES`]' order, and
+/// the module `wide` if one of them runs a vector kernel. `graphs` holds the expansions of the
+/// layout's entries by index, as [`crate::module`] fills it.
+pub(crate) fn items(
+    spec: &Spec,
+    layout: Layout,
+    scalar: Scalar,
+    generated: &[String],
+    graphs: &mut [Option<EntryGraphs>],
+) -> Vec<syn::Item> {
+    let mut items = Vec::new();
+    let mut wide = false;
+    for b in BATCHES
         .iter()
         .filter(|b| generated.iter().any(|g| g == b.element))
-        .filter_map(|b| item(spec, scalar, b))
-        .collect()
+    {
+        let Some(idx) = spec.entries.iter().position(|e| e.name == b.element) else {
+            continue;
+        };
+        let e = &spec.entries[idx];
+        if e.params.len() != b.takes.len() {
+            continue;
+        }
+        let x = &graphs[idx]
+            .get_or_insert_with(|| EntryGraphs::of(spec, idx, layout))
+            .body;
+        let plan = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
+        let kernel = render::wide::kernel(&plan, scalar);
+        wide |= kernel.is_some();
+        items.extend(item(spec, scalar, b, kernel.map(|k| (k, plan))));
+    }
+    if wide {
+        items.insert(0, crate::wide::module(scalar));
+    }
+    items
 }
 
-fn item(spec: &Spec, scalar: Scalar, b: &Batch) -> Option<syn::Item> {
+fn item(
+    spec: &Spec,
+    scalar: Scalar,
+    b: &Batch,
+    kernel: Option<(Kernel, Plan)>,
+) -> Option<syn::Item> {
     let e = spec.entry(b.element)?;
-    if e.params.len() != b.takes.len() {
-        return None;
-    }
     let name = format_ident!("{}", b.name);
     let element = format_ident!("{}", b.element);
     let out_ty = rust_type(e.ret, scalar);
@@ -138,12 +177,23 @@ fn item(spec: &Spec, scalar: Scalar, b: &Batch) -> Option<syn::Item> {
             Takes::Once => p.name.clone(),
         })
         .collect();
+    let how = match kernel {
+        Some(_) => format!(
+            "on x86-64, {} elements at a time in one register per component, each result bit \
+             for bit `{}`'s (but for the sign of a NaN, which IEEE 754 leaves open)",
+            crate::wide::lanes(scalar),
+            b.element
+        ),
+        None => format!(
+            "a loop over `{}`, each result bit for bit its own",
+            b.element
+        ),
+    };
     let mut doc = vec![
         format!(
-            " `out[i] = {}({})` for every i: a loop over `{}`, each result bit for bit its own.",
+            " `out[i] = {}({})` for every i: {how}.",
             b.element,
             call_args.join(", "),
-            b.element
         ),
         String::new(),
         format!(
@@ -161,15 +211,111 @@ fn item(spec: &Spec, scalar: Scalar, b: &Batch) -> Option<syn::Item> {
         doc.push(format!(" {}", b.note));
     }
     let doc_attrs = doc.iter().map(|l| ast::doc(l));
+    let vector = match kernel {
+        Some((k, plan)) => chunks(&k, &plan, &e.params, e.ret, b, &element, &args)?,
+        None => quote! { let done = 0; },
+    };
     let tokens = quote! {
         #(#doc_attrs)*
         #[inline]
         pub fn #name(#(#params,)* out: &mut [#out_ty]) {
             assert!(#(#checks)&&*, #message, #(#lens,)* out.len());
-            for (i, o) in out.iter_mut().enumerate() {
+            #vector
+            for (i, o) in out.iter_mut().enumerate().skip(done) {
                 *o = #element(#(#args),*);
             }
         }
     };
     Some(syn::parse2(tokens).unwrap_or_else(|e| panic!("quatspec-codegen: batch {}: {e}", b.name)))
+}
+
+/// The statements that run kernel `k` (of the element function's plan `plan`, of `params`,
+/// returning `ret`)
+/// over the whole chunks of `out` on x86-64 and bind `done` to the number of elements they
+/// computed (0 elsewhere): each chunk's components are loaded as vectors, the kernel's values
+/// stored, and the lanes that took an `unlikely` arm computed again by `element(args..)` (`i` the
+/// element's index).
+fn chunks(
+    k: &Kernel,
+    plan: &Plan,
+    params: &[Param],
+    ret: Type,
+    b: &Batch,
+    element: &syn::Ident,
+    args: &[proc_macro2::TokenStream],
+) -> Option<proc_macro2::TokenStream> {
+    let mut loads = Vec::new();
+    for (param, takes) in params.iter().zip(b.takes) {
+        let p = format_ident!("{}", param.name);
+        if param.ty == Type::Scalar {
+            loads.push(match takes {
+                Takes::Each => quote! { let #p = wide::get1(&#p[i..]); },
+                Takes::Once => quote! { let #p = wide::W::splat(#p); },
+            });
+            continue;
+        }
+        let names = plan.unpack.iter().find_map(|u| match u {
+            Unpack::Components {
+                param: n, names, ..
+            } if **n == *param.name => Some(names),
+            _ => None,
+        });
+        let Some(names) = names else {
+            continue;
+        };
+        let pats: Vec<syn::Pat> = names
+            .iter()
+            .map(|n| match n {
+                Some(n) => ast::pat_var(n),
+                None => ast::pat_wild(),
+            })
+            .collect();
+        let value = match (takes, param.ty) {
+            (Takes::Each, Type::Quat) => quote! { wide::get4(&#p[i..]) },
+            (Takes::Each, Type::Vec3) => quote! { wide::get3(&#p[i..]) },
+            (Takes::Once, Type::Quat | Type::Vec3) => quote! { #p.map(wide::W::splat) },
+            _ => return None,
+        };
+        loads.push(quote! { let [#(#pats),*] = #value; });
+    }
+    let values = &k.values;
+    let store = match ret {
+        Type::Quat => quote! { wide::put4(o, [#(#values),*]); },
+        Type::Vec3 => quote! { wide::put3(o, [#(#values),*]); },
+        Type::Mat3 => quote! { wide::put_mat3(o, [#(#values),*]); },
+        _ => return None,
+    };
+    let stmts = &k.stmts;
+    let fixup = if k.cold.is_empty() {
+        quote! {}
+    } else {
+        let masks = k.cold.iter().map(|m| format_ident!("{}", &**m));
+        quote! {
+            let cold = #(#masks)|*;
+            if cold != 0 {
+                for (j, o) in o.iter_mut().enumerate() {
+                    if cold >> j & 1 != 0 {
+                        let i = i + j;
+                        *o = #element(#(#args),*);
+                    }
+                }
+            }
+        }
+    };
+    Some(quote! {
+        #[cfg(target_arch = "x86_64")]
+        let done = {
+            let whole = out.len() - out.len() % wide::L;
+            for (c, o) in out[..whole].chunks_exact_mut(wide::L).enumerate() {
+                let i = c * wide::L;
+                #(#loads)*
+                #(#stmts)*
+                #store
+                #fixup
+            }
+            whole
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let done = 0;
+    })
 }

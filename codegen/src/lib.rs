@@ -20,6 +20,7 @@ mod module;
 pub mod plan;
 pub mod render;
 mod text;
+mod wide;
 
 use std::collections::BTreeSet;
 

@@ -1,7 +1,8 @@
 //! The batch functions (`mul_slice`, `rotate_slice`, `rotate_many`, `normalize_slice`,
 //! `to_rotation_matrix_slice`, `slerp_shortest_slice`) of all four modules: each element's
-//! result is the scalar function's bit for bit, on random and degenerate inputs, for lengths 0,
-//! 1, 3, 4, 5, 31 and 1023; a length mismatch panics with every length in the message.
+//! result is the scalar function's bit for bit (up to the sign of a NaN), on random and
+//! degenerate inputs, for lengths 0, 1, 3, 4, 5, 31 and 1023; a length mismatch panics with
+//! every length in the message.
 
 mod common;
 
@@ -46,8 +47,18 @@ macro_rules! batch_tests {
                     q.map(|x| (x * s) as $t)
                 }
             };
-            let bits4 = |q: &[$t; 4]| q.map(|x| x.to_bits());
-            let bits3 = |p: &[$t; 3]| p.map(|x| x.to_bits());
+            // The bits, with every NaN as one: the sign of a NaN result is not defined (IEEE
+            // 754 leaves it open), and the SSE2 code of an element function may flip a sign by
+            // a product with -1, which keeps a NaN's, where its vector kernel flips it.
+            let bits = |x: $t| {
+                if x.is_nan() {
+                    <$t>::NAN.to_bits()
+                } else {
+                    x.to_bits()
+                }
+            };
+            let bits4 = |q: &[$t; 4]| q.map(bits);
+            let bits3 = |p: &[$t; 3]| p.map(bits);
             for n in LENGTHS {
                 let a: Vec<[$t; 4]> = (0..n).map(&mut quat).collect();
                 // q2 = -q1 and q2 = q1 every few elements, for slerp.

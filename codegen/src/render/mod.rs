@@ -4,6 +4,7 @@
 pub mod clike;
 pub mod lanes;
 pub mod scalar;
+pub mod wide;
 
 use quote::quote;
 

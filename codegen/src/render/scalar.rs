@@ -49,6 +49,16 @@ pub fn parts(plan: &Plan, scalar: Scalar) -> (Vec<syn::Stmt>, Vec<Expr>) {
     (stmts, values)
 }
 
+/// A constant of the plan (a literal, or a constant of the scalar type) as the scalar code
+/// writes it.
+pub fn constant(e: &PExpr, scalar: Scalar) -> Expr {
+    assert!(
+        matches!(e, PExpr::Lit { .. } | PExpr::TypeConst(_)),
+        "quatspec-codegen: {e:?} is no constant"
+    );
+    Renderer { scalar }.expr(e).0
+}
+
 /// The syn type of a value of the plan in `scalar`'s code.
 pub fn val_type(t: ValType, scalar: Scalar) -> syn::Type {
     match t {

@@ -1,0 +1,328 @@
+//! The `wide` module of generated code: a vector of lanes of the scalar type (four `f32` or two
+//! `f64` in one SSE2 register) with the operations the batch kernels use, and the loads and
+//! stores between a slice of elements and one vector per component (a structure of arrays).
+//!
+//! Every operation is IEEE 754's on each lane, as the scalar code's is: `+ - * /` and the square
+//! root are correctly rounded in both, a negation flips the sign bit and `abs` clears it, so a
+//! kernel doing the scalar code's operations in the scalar code's order gets its results bit for
+//! bit. There is no fused multiply-add. Comparisons give a lane mask: bit k set where lane k
+//! holds.
+
+use quote::{format_ident, quote};
+
+use crate::Scalar;
+
+/// The lanes of one vector of `scalar`.
+pub(crate) fn lanes(scalar: Scalar) -> usize {
+    match scalar {
+        Scalar::F32 => 4,
+        Scalar::F64 => 2,
+    }
+}
+
+/// The module `wide` for `scalar`, compiled on x86-64 only (SSE2 is part of its baseline).
+pub(crate) fn module(scalar: Scalar) -> syn::Item {
+    let t = format_ident!("{}", scalar.name());
+    let l = lanes(scalar);
+    let (v, s) = match scalar {
+        Scalar::F32 => (format_ident!("__m128"), "ps"),
+        Scalar::F64 => (format_ident!("__m128d"), "pd"),
+    };
+    let mm = |op: &str| format_ident!("_mm_{op}_{s}");
+    let (set1, loadu, storeu) = (mm("set1"), mm("loadu"), mm("storeu"));
+    let (add, sub, mul, div, sqrt) = (mm("add"), mm("sub"), mm("mul"), mm("div"), mm("sqrt"));
+    let (xor, andnot, movemask) = (mm("xor"), mm("andnot"), mm("movemask"));
+    let cmps: Vec<_> = ["lt", "le", "gt", "ge", "eq", "ne"]
+        .iter()
+        .map(|c| {
+            let name = format_ident!("{c}");
+            let f = mm(&format!("cmp{}", if *c == "ne" { "neq" } else { c }));
+            quote! {
+                /// The lanes where `a` and `b` compare so (none for a NaN, but `ne`).
+                #[inline(always)]
+                pub fn #name(a: W, b: W) -> u32 {
+                    unsafe { #movemask(#f(a.0, b.0)) as u32 }
+                }
+            }
+        })
+        .collect();
+    let (unord, cmplt) = (mm("cmpunord"), mm("cmplt"));
+    let transposes = transposes(scalar);
+    let full = (1u32 << l) - 1;
+    let doc = format!(
+        " {l} lanes of `{t}` in one SSE2 register for the batch functions' kernels: each \
+         operation IEEE 754's on every lane, as the scalar code's (`codegen/src/wide.rs`)."
+    );
+    let tokens = quote! {
+        #[doc = #doc]
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unused_unsafe, dead_code)]
+        mod wide {
+            use core::arch::x86_64::*;
+
+            /// The lanes of a vector: the elements a kernel takes at once.
+            pub const L: usize = #l;
+            /// The mask of all lanes.
+            pub const ALL: u32 = #full;
+
+            /// One vector: lane k is element k's value.
+            #[derive(Clone, Copy)]
+            pub struct W(#v);
+
+            impl W {
+                /// The same value in every lane.
+                #[inline(always)]
+                pub fn splat(x: #t) -> W {
+                    unsafe { W(#set1(x)) }
+                }
+                /// The correctly rounded square root of each lane.
+                #[inline(always)]
+                pub fn sqrt(self) -> W {
+                    unsafe { W(#sqrt(self.0)) }
+                }
+                /// Each lane with its sign bit cleared.
+                #[inline(always)]
+                pub fn abs(self) -> W {
+                    unsafe { W(#andnot(#set1(-0.0), self.0)) }
+                }
+            }
+
+            impl core::ops::Add for W {
+                type Output = W;
+                #[inline(always)]
+                fn add(self, o: W) -> W {
+                    unsafe { W(#add(self.0, o.0)) }
+                }
+            }
+            impl core::ops::Sub for W {
+                type Output = W;
+                #[inline(always)]
+                fn sub(self, o: W) -> W {
+                    unsafe { W(#sub(self.0, o.0)) }
+                }
+            }
+            impl core::ops::Mul for W {
+                type Output = W;
+                #[inline(always)]
+                fn mul(self, o: W) -> W {
+                    unsafe { W(#mul(self.0, o.0)) }
+                }
+            }
+            impl core::ops::Div for W {
+                type Output = W;
+                #[inline(always)]
+                fn div(self, o: W) -> W {
+                    unsafe { W(#div(self.0, o.0)) }
+                }
+            }
+            impl core::ops::Neg for W {
+                type Output = W;
+                #[inline(always)]
+                fn neg(self) -> W {
+                    unsafe { W(#xor(self.0, #set1(-0.0))) }
+                }
+            }
+
+            #(#cmps)*
+
+            /// The lanes where `lo < x < hi`.
+            #[inline(always)]
+            pub fn inside(x: W, lo: W, hi: W) -> u32 {
+                lt(lo, x) & lt(x, hi)
+            }
+            /// The lanes where not `lo < x < hi` (NaN among them).
+            #[inline(always)]
+            pub fn outside(x: W, lo: W, hi: W) -> u32 {
+                not(inside(x, lo, hi))
+            }
+            /// The lanes not in `m`.
+            #[inline(always)]
+            pub fn not(m: u32) -> u32 {
+                !m & ALL
+            }
+            /// The lanes holding a NaN.
+            #[inline(always)]
+            pub fn is_nan(x: W) -> u32 {
+                unsafe { #movemask(#unord(x.0, x.0)) as u32 }
+            }
+            /// The lanes holding a finite value.
+            #[inline(always)]
+            pub fn is_finite(x: W) -> u32 {
+                unsafe {
+                    let magnitude = #andnot(#set1(-0.0), x.0);
+                    #movemask(#cmplt(magnitude, #set1(#t::INFINITY))) as u32
+                }
+            }
+
+            #transposes
+
+            /// The L scalars of `c` in one vector.
+            #[inline(always)]
+            pub fn get1(c: &[#t]) -> W {
+                let c = &c[..L];
+                unsafe { W(#loadu(c.as_ptr())) }
+            }
+            /// Vector 3r + k's lanes in entry (r, k) of the L matrices of `c`.
+            #[inline(always)]
+            pub fn put_mat3(c: &mut [[[#t; 3]; 3]], v: [W; 9]) {
+                let c = &mut c[..L];
+                for (j, w) in v.iter().enumerate() {
+                    let mut lanes = [0.0; L];
+                    unsafe { #storeu(lanes.as_mut_ptr(), w.0) };
+                    for (e, x) in c.iter_mut().zip(lanes) {
+                        e[j / 3][j % 3] = x;
+                    }
+                }
+            }
+        }
+    };
+    syn::parse2(tokens).unwrap_or_else(|e| panic!("quatspec-codegen: module wide: {e}"))
+}
+
+/// `get4`, `get3`, `put4` and `put3`: the four components of L quaternions, and the three of L
+/// 3-vectors, in one vector each and back, through loads and stores of whole rows and shuffles
+/// (where `get` would load every component on its own).
+fn transposes(scalar: Scalar) -> proc_macro2::TokenStream {
+    match scalar {
+        // Four rows [a b c d] transposed with two rounds of unpacking; twelve floats
+        // [x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3] with two shuffles per component.
+        Scalar::F32 => quote! {
+            /// The components of the L quaternions of `c`, one vector each.
+            #[inline(always)]
+            pub fn get4(c: &[[f32; 4]]) -> [W; 4] {
+                let c = &c[..L];
+                unsafe {
+                    let r = [0, 1, 2, 3].map(|k| _mm_loadu_ps(c[k].as_ptr()));
+                    let t0 = _mm_unpacklo_ps(r[0], r[1]);
+                    let t1 = _mm_unpacklo_ps(r[2], r[3]);
+                    let t2 = _mm_unpackhi_ps(r[0], r[1]);
+                    let t3 = _mm_unpackhi_ps(r[2], r[3]);
+                    [
+                        W(_mm_movelh_ps(t0, t1)),
+                        W(_mm_movehl_ps(t1, t0)),
+                        W(_mm_movelh_ps(t2, t3)),
+                        W(_mm_movehl_ps(t3, t2)),
+                    ]
+                }
+            }
+            /// The components of the L 3-vectors of `c`, one vector each.
+            #[inline(always)]
+            pub fn get3(c: &[[f32; 3]]) -> [W; 3] {
+                let c = &c[..L];
+                unsafe {
+                    let p = c.as_ptr() as *const f32;
+                    let (r0, r1, r2) = (_mm_loadu_ps(p), _mm_loadu_ps(p.add(4)), _mm_loadu_ps(p.add(8)));
+                    let x = _mm_shuffle_ps::<0b10_00_11_00>(r0, _mm_shuffle_ps::<0b00_01_00_10>(r1, r2));
+                    let y = _mm_shuffle_ps::<0b10_00_10_00>(
+                        _mm_shuffle_ps::<0b00_00_00_01>(r0, r1),
+                        _mm_shuffle_ps::<0b00_10_00_11>(r1, r2),
+                    );
+                    let z = _mm_shuffle_ps::<0b10_00_10_00>(
+                        _mm_shuffle_ps::<0b00_01_00_10>(r0, r1),
+                        _mm_shuffle_ps::<0b00_11_00_00>(r2, r2),
+                    );
+                    [W(x), W(y), W(z)]
+                }
+            }
+            /// The L quaternions of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put4(c: &mut [[f32; 4]], v: [W; 4]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let t0 = _mm_unpacklo_ps(v[0].0, v[1].0);
+                    let t1 = _mm_unpacklo_ps(v[2].0, v[3].0);
+                    let t2 = _mm_unpackhi_ps(v[0].0, v[1].0);
+                    let t3 = _mm_unpackhi_ps(v[2].0, v[3].0);
+                    _mm_storeu_ps(c[0].as_mut_ptr(), _mm_movelh_ps(t0, t1));
+                    _mm_storeu_ps(c[1].as_mut_ptr(), _mm_movehl_ps(t1, t0));
+                    _mm_storeu_ps(c[2].as_mut_ptr(), _mm_movelh_ps(t2, t3));
+                    _mm_storeu_ps(c[3].as_mut_ptr(), _mm_movehl_ps(t3, t2));
+                }
+            }
+            /// The L 3-vectors of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put3(c: &mut [[f32; 3]], v: [W; 3]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let (x, y, z) = (v[0].0, v[1].0, v[2].0);
+                    let p = c.as_mut_ptr() as *mut f32;
+                    // [x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3]
+                    let r0 = _mm_shuffle_ps::<0b10_00_10_00>(
+                        _mm_shuffle_ps::<0b01_00_01_00>(x, y),
+                        _mm_shuffle_ps::<0b10_01_01_00>(z, x),
+                    );
+                    let r1 = _mm_shuffle_ps::<0b10_00_10_00>(
+                        _mm_shuffle_ps::<0b10_01_10_01>(y, z),
+                        _mm_shuffle_ps::<0b11_10_11_10>(x, y),
+                    );
+                    let r2 = _mm_shuffle_ps::<0b10_00_10_00>(
+                        _mm_shuffle_ps::<0b11_11_11_10>(z, x),
+                        _mm_shuffle_ps::<0b11_11_11_11>(y, z),
+                    );
+                    _mm_storeu_ps(p, r0);
+                    _mm_storeu_ps(p.add(4), r1);
+                    _mm_storeu_ps(p.add(8), r2);
+                }
+            }
+        },
+        // Two rows: their halves interleaved.
+        Scalar::F64 => quote! {
+            /// The components of the L quaternions of `c`, one vector each.
+            #[inline(always)]
+            pub fn get4(c: &[[f64; 4]]) -> [W; 4] {
+                let c = &c[..L];
+                unsafe {
+                    let (a, b) = (c[0].as_ptr(), c[1].as_ptr());
+                    let (a0, a1) = (_mm_loadu_pd(a), _mm_loadu_pd(a.add(2)));
+                    let (b0, b1) = (_mm_loadu_pd(b), _mm_loadu_pd(b.add(2)));
+                    [
+                        W(_mm_unpacklo_pd(a0, b0)),
+                        W(_mm_unpackhi_pd(a0, b0)),
+                        W(_mm_unpacklo_pd(a1, b1)),
+                        W(_mm_unpackhi_pd(a1, b1)),
+                    ]
+                }
+            }
+            /// The components of the L 3-vectors of `c`, one vector each.
+            #[inline(always)]
+            pub fn get3(c: &[[f64; 3]]) -> [W; 3] {
+                let c = &c[..L];
+                unsafe {
+                    let p = c.as_ptr() as *const f64;
+                    // (x0, y0), (z0, x1), (y1, z1)
+                    let (r0, r1, r2) = (_mm_loadu_pd(p), _mm_loadu_pd(p.add(2)), _mm_loadu_pd(p.add(4)));
+                    [
+                        W(_mm_shuffle_pd::<0b10>(r0, r1)),
+                        W(_mm_shuffle_pd::<0b01>(r0, r2)),
+                        W(_mm_shuffle_pd::<0b10>(r1, r2)),
+                    ]
+                }
+            }
+            /// The L quaternions of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put4(c: &mut [[f64; 4]], v: [W; 4]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let (a, b) = (c[0].as_mut_ptr(), c[1].as_mut_ptr());
+                    _mm_storeu_pd(a, _mm_unpacklo_pd(v[0].0, v[1].0));
+                    _mm_storeu_pd(a.add(2), _mm_unpacklo_pd(v[2].0, v[3].0));
+                    _mm_storeu_pd(b, _mm_unpackhi_pd(v[0].0, v[1].0));
+                    _mm_storeu_pd(b.add(2), _mm_unpackhi_pd(v[2].0, v[3].0));
+                }
+            }
+            /// The L 3-vectors of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put3(c: &mut [[f64; 3]], v: [W; 3]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let (x, y, z) = (v[0].0, v[1].0, v[2].0);
+                    let p = c.as_mut_ptr() as *mut f64;
+                    // (x0, y0), (z0, x1), (y1, z1)
+                    _mm_storeu_pd(p, _mm_unpacklo_pd(x, y));
+                    _mm_storeu_pd(p.add(2), _mm_shuffle_pd::<0b10>(z, x));
+                    _mm_storeu_pd(p.add(4), _mm_unpackhi_pd(y, z));
+                }
+            }
+        },
+    }
+}
