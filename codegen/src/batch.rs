@@ -12,7 +12,7 @@
 use quote::{format_ident, quote};
 
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{Param, Spec, Type};
+use quatspec_core::model::{Entry, Param, Spec, Type};
 
 use crate::function::EntryGraphs;
 use crate::plan::{self, Plan, Unpack};
@@ -28,13 +28,16 @@ enum Takes {
     Once,
 }
 
-/// A batch function: its name, the function it calls and how it takes each of that function's
-/// parameters, and what it says beside its loop.
+/// A batch function: its name, the function it stands for and how it takes each of that
+/// function's parameters, and what it says beside its loop. With `via`, an entry of the same
+/// signature that computes the element otherwise (where the spec has it), the batch function
+/// computes that entry instead, and says `via.1`.
 struct Batch {
     name: &'static str,
     element: &'static str,
     takes: &'static [Takes],
     note: &'static str,
+    via: Option<(&'static str, &'static str)>,
 }
 
 /// The batch functions of `../shared/API.md`'s section "Batch functions".
@@ -44,38 +47,54 @@ const BATCHES: [Batch; 6] = [
         element: "mul",
         takes: &[Takes::Each, Takes::Each],
         note: "",
+        via: None,
     },
     Batch {
         name: "rotate_slice",
         element: "rotate",
         takes: &[Takes::Each, Takes::Each],
         note: "",
+        via: None,
     },
     Batch {
         name: "rotate_many",
         element: "rotate",
         takes: &[Takes::Once, Takes::Each],
-        note: "One rotation, many points. The API allows building the matrix once, within a \
-               documented bound of `rotate`; this computes `rotate` for every point, with `q` in \
-               every lane, so the bound is 0: each result is `rotate(q, p[i])` bit for bit.",
+        note: "One rotation, many points: `rotate` for every point, with `q` in every lane, so \
+               that each result is `rotate(q, p[i])` bit for bit.",
+        // R(q) p, which the audit proves equal to rotate(q, p) as polynomials. The bound adds
+        // the audit's bounds (verify/src/code/rows/rotation*.rs), u = ε/2: R's entries err by
+        // ≤ 5u each, 15u|p| for R p; the float product R p adds √3 γ(3)|p| (3 products and 2
+        // sums per component, over rows of norm 1); rotate errs by √3 (4γ(3) + 5γ(2))|p|.
+        // 7.5ε + 2.6ε + 19.1ε < 30ε.
+        via: Some((
+            "rotation_matrix_rotates",
+            "One rotation, many points: R(q) p for every point, with the entries of R(q) computed \
+             once (the entry `rotation_matrix_rotates`, which the audit proves equal to \
+             `rotate(q, p)` as polynomials). For unit `q` and finite `p[i]` each result is within \
+             30 ε `|p[i]|` of `rotate(q, p[i])`, ε the type's epsilon: the two round differently.",
+        )),
     },
     Batch {
         name: "normalize_slice",
         element: "normalize",
         takes: &[Takes::Each],
         note: "",
+        via: None,
     },
     Batch {
         name: "to_rotation_matrix_slice",
         element: "to_rotation_matrix",
         takes: &[Takes::Each],
         note: "",
+        via: None,
     },
     Batch {
         name: "slerp_shortest_slice",
         element: "slerp_shortest",
         takes: &[Takes::Each, Takes::Each, Takes::Each],
         note: "",
+        via: None,
     },
 ];
 
@@ -95,20 +114,38 @@ pub(crate) fn items(
         .iter()
         .filter(|b| generated.iter().any(|g| g == b.element))
     {
-        let Some(idx) = spec.entries.iter().position(|e| e.name == b.element) else {
+        let Some(element) = spec.entry(b.element) else {
+            continue;
+        };
+        if element.params.len() != b.takes.len() {
+            continue;
+        }
+        // The entry computed: `via`'s where the spec has it with the element's signature.
+        let via = b.via.filter(|(v, _)| {
+            spec.entry(v).is_some_and(|e| {
+                e.ret == element.ret
+                    && e.params
+                        .iter()
+                        .map(|p| p.ty)
+                        .eq(element.params.iter().map(|p| p.ty))
+            })
+        });
+        let source = via.map_or(b.element, |(v, _)| v);
+        let Some(idx) = spec.entries.iter().position(|e| e.name == source) else {
             continue;
         };
         let e = &spec.entries[idx];
-        if e.params.len() != b.takes.len() {
-            continue;
-        }
         let x = &graphs[idx]
             .get_or_insert_with(|| EntryGraphs::of(spec, idx, layout))
             .body;
         let plan = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
-        let kernel = render::wide::kernel(&plan, scalar);
+        let once: Vec<u16> = (0..b.takes.len() as u16)
+            .filter(|&k| matches!(b.takes[k as usize], Takes::Once))
+            .collect();
+        let kernel = render::wide::kernel(&plan, scalar, &once);
         wide |= kernel.is_some();
-        items.extend(item(spec, scalar, b, kernel.map(|k| (k, plan))));
+        let local = via.map(|(_, note)| (note, local_fn(&plan, e, scalar)));
+        items.extend(item(e, scalar, b, kernel, &plan, local));
     }
     if wide {
         items.insert(0, crate::wide::module(scalar));
@@ -116,15 +153,37 @@ pub(crate) fn items(
     items
 }
 
+/// The scalar code of `plan` (of entry `e`) as a function local to the batch function: for
+/// the elements its kernel leaves, where the entry is not a function of the module.
+fn local_fn(plan: &Plan, e: &Entry, scalar: Scalar) -> syn::Stmt {
+    let (stmts, value) = render::scalar::result(plan, e.ret, scalar);
+    let sig = ast::Signature {
+        public: false,
+        name: &e.name,
+        params: e
+            .params
+            .iter()
+            .map(|p| (p.name.clone(), rust_type(p.ty, scalar)))
+            .collect(),
+        ret: rust_type(e.ret, scalar),
+    };
+    let attrs = vec![ast::attr_list("inline", quote! { always })];
+    syn::Stmt::Item(ast::item_fn(attrs, sig, ast::block(stmts, value).stmts))
+}
+
+/// Batch function `b`, computing entry `e` (its element function, or its `via`) with `kernel`
+/// (of `e`'s plan `plan`) where it has one; with `local`, the note to say and the local function
+/// of `e`, which is not a function of the module.
 fn item(
-    spec: &Spec,
+    e: &Entry,
     scalar: Scalar,
     b: &Batch,
-    kernel: Option<(Kernel, Plan)>,
+    kernel: Option<Kernel>,
+    plan: &Plan,
+    local: Option<(&str, syn::Stmt)>,
 ) -> Option<syn::Item> {
-    let e = spec.entry(b.element)?;
     let name = format_ident!("{}", b.name);
-    let element = format_ident!("{}", b.element);
+    let element = format_ident!("{}", e.name);
     let out_ty = rust_type(e.ret, scalar);
     let mut params = Vec::new();
     let mut args = Vec::new();
@@ -177,21 +236,27 @@ fn item(
             Takes::Once => p.name.clone(),
         })
         .collect();
-    let how = match kernel {
-        Some(_) => format!(
+    let how = match (&kernel, &local) {
+        (Some(_), None) => format!(
             "on x86-64, {} elements at a time in one register per component, each result bit \
              for bit `{}`'s (but for the sign of a NaN, which IEEE 754 leaves open)",
             crate::wide::lanes(scalar),
             b.element
         ),
-        None => format!(
+        (Some(_), Some(_)) => format!(
+            "on x86-64, {} elements at a time in one register per component",
+            crate::wide::lanes(scalar),
+        ),
+        (None, None) => format!(
             "a loop over `{}`, each result bit for bit its own",
             b.element
         ),
+        (None, Some(_)) => format!("a loop over `{}`", e.name),
     };
+    let eq = if local.is_some() { "≈" } else { "=" };
     let mut doc = vec![
         format!(
-            " `out[i] = {}({})` for every i: {how}.",
+            " `out[i] {eq} {}({})` for every i: {how}.",
             b.element,
             call_args.join(", "),
         ),
@@ -206,20 +271,23 @@ fn item(
                 .join(", ")
         ),
     ];
-    if !b.note.is_empty() {
+    let note = local.as_ref().map_or(b.note, |(note, _)| note);
+    if !note.is_empty() {
         doc.push(String::new());
-        doc.push(format!(" {}", b.note));
+        doc.push(format!(" {note}"));
     }
     let doc_attrs = doc.iter().map(|l| ast::doc(l));
     let vector = match kernel {
-        Some((k, plan)) => chunks(&k, &plan, &e.params, e.ret, b, &element, &args)?,
+        Some(k) => chunks(&k, plan, &e.params, e.ret, b, &element, &args)?,
         None => quote! { let done = 0; },
     };
+    let local = local.map(|(_, f)| f);
     let tokens = quote! {
         #(#doc_attrs)*
         #[inline]
         pub fn #name(#(#params,)* out: &mut [#out_ty]) {
             assert!(#(#checks)&&*, #message, #(#lens,)* out.len());
+            #local
             #vector
             for (i, o) in out.iter_mut().enumerate().skip(done) {
                 *o = #element(#(#args),*);
@@ -244,14 +312,15 @@ fn chunks(
     element: &syn::Ident,
     args: &[proc_macro2::TokenStream],
 ) -> Option<proc_macro2::TokenStream> {
-    let mut loads = Vec::new();
+    // The loads of parameters taken once, before the loop, and of the others, in it.
+    let (mut fixed, mut loads) = (Vec::new(), Vec::new());
     for (param, takes) in params.iter().zip(b.takes) {
         let p = format_ident!("{}", param.name);
         if param.ty == Type::Scalar {
-            loads.push(match takes {
-                Takes::Each => quote! { let #p = wide::get1(&#p[i..]); },
-                Takes::Once => quote! { let #p = wide::W::splat(#p); },
-            });
+            match takes {
+                Takes::Each => loads.push(quote! { let #p = wide::get1(&#p[i..]); }),
+                Takes::Once => fixed.push(quote! { let #p = wide::W::splat(#p); }),
+            }
             continue;
         }
         let names = plan.unpack.iter().find_map(|u| match u {
@@ -270,13 +339,18 @@ fn chunks(
                 None => ast::pat_wild(),
             })
             .collect();
-        let value = match (takes, param.ty) {
-            (Takes::Each, Type::Quat) => quote! { wide::get4(&#p[i..]) },
-            (Takes::Each, Type::Vec3) => quote! { wide::get3(&#p[i..]) },
-            (Takes::Once, Type::Quat | Type::Vec3) => quote! { #p.map(wide::W::splat) },
+        match (takes, param.ty) {
+            (Takes::Each, Type::Quat) => {
+                loads.push(quote! { let [#(#pats),*] = wide::get4(&#p[i..]); })
+            }
+            (Takes::Each, Type::Vec3) => {
+                loads.push(quote! { let [#(#pats),*] = wide::get3(&#p[i..]); })
+            }
+            (Takes::Once, Type::Quat | Type::Vec3) => {
+                fixed.push(quote! { let [#(#pats),*] = #p.map(wide::W::splat); })
+            }
             _ => return None,
-        };
-        loads.push(quote! { let [#(#pats),*] = #value; });
+        }
     }
     let values = &k.values;
     let store = match ret {
@@ -285,7 +359,7 @@ fn chunks(
         Type::Mat3 => quote! { wide::put_mat3(o, [#(#values),*]); },
         _ => return None,
     };
-    let stmts = &k.stmts;
+    let (pre, stmts) = (&k.pre, &k.stmts);
     let fixup = if k.cold.is_empty() {
         quote! {}
     } else {
@@ -306,6 +380,8 @@ fn chunks(
         #[cfg(target_arch = "x86_64")]
         let done = {
             let whole = out.len() - out.len() % wide::L;
+            #(#fixed)*
+            #(#pre)*
             for (c, o) in out[..whole].chunks_exact_mut(wide::L).enumerate() {
                 let i = c * wide::L;
                 #(#loads)*

@@ -15,7 +15,9 @@ use syn::{BinOp, Expr, UnOp};
 use quatspec_core::model::{CmpOp, Func};
 
 use crate::ast;
-use crate::plan::{Arith, Logic, Name, PExpr, PStmt, Plan, Region};
+use std::collections::BTreeSet;
+
+use crate::plan::{Arith, Logic, Name, PExpr, PStmt, Plan};
 use crate::Scalar;
 
 use super::prec::{ADD, AND, ATOM, MUL, OR, UNARY};
@@ -23,6 +25,9 @@ use super::prec::{ADD, AND, ATOM, MUL, OR, UNARY};
 /// The vector code of a plan, after its parameters' components are bound, each as a vector
 /// under the name the plan unpacks it to.
 pub struct Kernel {
+    /// The statements that read only parameters the same for every element (`once`), which the
+    /// caller runs once, before its loop.
+    pub pre: Vec<syn::Stmt>,
     pub stmts: Vec<syn::Stmt>,
     /// The values of the plan's outputs, in order.
     pub values: Vec<Expr>,
@@ -30,14 +35,37 @@ pub struct Kernel {
     pub cold: Vec<Name>,
 }
 
-/// The kernel of `plan`, if it has one (see the file's head).
-pub fn kernel(plan: &Plan, scalar: Scalar) -> Option<Kernel> {
+/// The kernel of `plan`, if it has one (see the file's head), where the parameters of indices
+/// `once` are the same for every element.
+pub fn kernel(plan: &Plan, scalar: Scalar, once: &[u16]) -> Option<Kernel> {
     let mut r = Renderer {
         scalar,
         cold: Vec::new(),
     };
+    // The top-level bindings that read only `once` parameters and such bindings.
+    let mut invariant: BTreeSet<Name> = BTreeSet::new();
+    let mut pre = Vec::new();
+    let mut rest = Vec::new();
+    for s in &plan.body.stmts {
+        if let PStmt::Let { name, value } = s {
+            let mut fixed = true;
+            value.walk(&mut |e| match e {
+                PExpr::Input { param, .. } => fixed &= once.contains(param),
+                PExpr::Var(n) => fixed &= invariant.contains(n),
+                _ => {}
+            });
+            if fixed {
+                invariant.insert(name.clone());
+                pre.push(ast::let_stmt(ast::pat_var(name), r.expr(value)?.0));
+                continue;
+            }
+        }
+        rest.push(s);
+    }
     let mut stmts = Vec::new();
-    r.region(&plan.body, &mut stmts)?;
+    for s in rest {
+        r.stmt(s, &mut stmts)?;
+    }
     let values = plan
         .body
         .values
@@ -45,6 +73,7 @@ pub fn kernel(plan: &Plan, scalar: Scalar) -> Option<Kernel> {
         .map(|v| r.expr(v).map(|(e, _)| e))
         .collect::<Option<_>>()?;
     Some(Kernel {
+        pre,
         stmts,
         values,
         cold: r.cold,
@@ -57,23 +86,23 @@ struct Renderer {
 }
 
 impl Renderer {
-    /// The statements of `r` (not its values).
-    fn region(&mut self, r: &Region, out: &mut Vec<syn::Stmt>) -> Option<()> {
-        for s in &r.stmts {
-            match s {
-                PStmt::Let { name, value } => {
-                    out.push(ast::let_stmt(ast::pat_var(name), self.expr(value)?.0));
+    /// The statements of `s`.
+    fn stmt(&mut self, s: &PStmt, out: &mut Vec<syn::Stmt>) -> Option<()> {
+        match s {
+            PStmt::Let { name, value } => {
+                out.push(ast::let_stmt(ast::pat_var(name), self.expr(value)?.0));
+            }
+            PStmt::Branch(b) => {
+                b.cold.as_ref()?;
+                let mask: Name = format!("cold{}", self.cold.len()).into();
+                out.push(ast::let_stmt(ast::pat_var(&mask), self.expr(&b.cond)?.0));
+                self.cold.push(mask);
+                for s in &b.els.stmts {
+                    self.stmt(s, out)?;
                 }
-                PStmt::Branch(b) => {
-                    b.cold.as_ref()?;
-                    let mask: Name = format!("cold{}", self.cold.len()).into();
-                    out.push(ast::let_stmt(ast::pat_var(&mask), self.expr(&b.cond)?.0));
-                    self.cold.push(mask);
-                    self.region(&b.els, out)?;
-                    for (name, value) in b.names.iter().zip(&b.els.values) {
-                        if let Some(name) = name {
-                            out.push(ast::let_stmt(ast::pat_var(name), self.expr(value)?.0));
-                        }
+                for (name, value) in b.names.iter().zip(&b.els.values) {
+                    if let Some(name) = name {
+                        out.push(ast::let_stmt(ast::pat_var(name), self.expr(value)?.0));
                     }
                 }
             }
