@@ -29,7 +29,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput};
 use glam::{DMat3, DQuat, DVec3, Mat3, Quat, Vec3};
-use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, Rotation3, Unit, UnitQuaternion, Vector3};
 use quatspec::{sv, vs};
 
 const N: usize = 1024;
@@ -100,6 +100,7 @@ struct Forms {
     glam32: Peer<Quat, Vec3, Mat3>,
     glam64: Peer<DQuat, DVec3, DMat3>,
     na: Peer<UnitQuaternion<f64>, Vector3<f64>, Rotation3<f64>>,
+    na32: Peer<UnitQuaternion<f32>, Vector3<f32>, Rotation3<f32>>,
 }
 
 /// A peer library's forms of the inputs: a, b, p, ω and the matrices.
@@ -121,6 +122,11 @@ fn forms(x: &Inputs) -> Forms {
     let nv = |v: &[f64; 3]| Vector3::new(v[0], v[1], v[2]);
     let nm = |m: &[[f64; 3]; 3]| {
         Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_fn(|i, j| m[i][j]))
+    };
+    let nq32 = |q: &[f64; 4]| nq(q).cast::<f32>();
+    let nv32 = |v: &[f64; 3]| nv(v).cast::<f32>();
+    let nm32 = |m: &[[f64; 3]; 3]| {
+        Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_fn(|i, j| m[i][j] as f32))
     };
     Forms {
         sv64: (x.a.clone(), x.b.clone()),
@@ -164,6 +170,13 @@ fn forms(x: &Inputs) -> Forms {
             x.p.iter().map(nv).collect(),
             x.w.iter().map(nv).collect(),
             x.m.iter().map(nm).collect(),
+        ),
+        na32: (
+            x.a.iter().map(nq32).collect(),
+            x.b.iter().map(nq32).collect(),
+            x.p.iter().map(nv32).collect(),
+            x.w.iter().map(nv32).collect(),
+            x.m.iter().map(nm32).collect(),
         ),
     }
 }
@@ -452,6 +465,53 @@ fn bench_ops(c: &mut Criterion) {
     ours!(g, x, [a], |m, a, b, p, w, mm, t| m::log(a));
     run(&mut g, "nalgebra_f64", na, |a| a.quaternion().ln());
     g.finish(c);
+
+    // The operations after exp and log have nalgebra's f32 too, for their f32 column.
+    let (n32a, n32b, ..) = &x.na32;
+    let atn32 = take(|i| (n32a[i], x.t32[i]));
+    let atn = take(|i| (na[i], x.t64[i]));
+    let abtn32 = take(|i| (n32a[i], n32b[i], x.t32[i]));
+
+    // glam's angle is in [0, 2π), ours and nalgebra's in [0, π]; the work is the same.
+    let mut g = group("to_rotation_vector");
+    ours!(g, x, [a], |m, a, b, p, w, mm, t| m::to_rotation_vector(a));
+    run(&mut g, "glam_f32", ga, |a| a.to_scaled_axis());
+    run(&mut g, "glam_f64", da, |a| a.to_scaled_axis());
+    run(&mut g, "nalgebra_f32", n32a, |a| a.scaled_axis());
+    run(&mut g, "nalgebra_f64", na, |a| a.scaled_axis());
+    g.finish(c);
+
+    // glam has no power of a quaternion.
+    let mut g = group("pow");
+    ours!(g, x, [a, t], |m, a, b, p, w, mm, t| m::pow(a, t));
+    run(&mut g, "nalgebra_f32", &atn32, |(a, t)| a.powf(t));
+    run(&mut g, "nalgebra_f64", &atn, |(a, t)| a.powf(t));
+    g.finish(c);
+
+    // The table's slerp, which follows the arc from q1 to q2 even the long way round.
+    let mut g = group("slerp");
+    ours!(g, x, [a, b, t], |m, a, b, p, w, mm, t| m::slerp(a, b, t));
+    run(&mut g, "glam_f32", &abt32, |(a, b, t)| a.slerp_long(b, t));
+    run(&mut g, "glam_f64", &abt64, |(a, b, t)| a.slerp_long(b, t));
+    run(&mut g, "nalgebra_f32", &abtn32, |(a, b, t)| {
+        slerp_long(a, b, t)
+    });
+    run(&mut g, "nalgebra_f64", &abtn, |(a, b, t)| {
+        slerp_long(a, b, t)
+    });
+    g.finish(c);
+}
+
+/// nalgebra's slerp the long way: `UnitQuaternion` has none (its `slerp` and `try_slerp` take
+/// the short way), but they call `Unit<Vector4>::slerp` of the coordinates after the choice of
+/// sign, which follows the arc from q1 to q2 as ours does.
+fn slerp_long<T: nalgebra::RealField + Copy>(
+    a: UnitQuaternion<T>,
+    b: UnitQuaternion<T>,
+    t: T,
+) -> UnitQuaternion<T> {
+    let v = Unit::new_unchecked(a.coords).slerp(&Unit::new_unchecked(b.coords), t);
+    UnitQuaternion::new_unchecked(Quaternion::from(v.into_inner()))
 }
 
 const BIG: usize = 1_000_000;

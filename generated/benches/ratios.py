@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""Ratio table of the last `cargo bench -p quatspec` run, from target/criterion.
+"""Ratio tables of the last `cargo bench -p quatspec` run, from target/criterion.
 
 Ratio = our median time / the fastest peer's median time in the same run: for f64 the faster of glam DQuat
-and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat. <= 1.00 meets the goal.
+and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat (and in the table of the operations
+added later, nalgebra's UnitQuaternion<f32> too).
+<= 1.00 meets the goal. The tables: one call per element (`<op>` groups) and the
+1,000,000-element loops (`throughput_1m`). A group that was not measured prints n/a.
 
-`python3 generated/benches/ratios.py target/interleaved`: the same table from the interleaved
+`python3 generated/benches/ratios.py target/interleaved`: the same tables from the interleaved
 measurement (`QUATSPEC_INTERLEAVED=all cargo bench -p quatspec --bench ops`), which records
 each contender's fastest time instead of criterion's median.
 
@@ -14,9 +17,21 @@ can differ between processes, and the host's noise only ever adds time.
 """
 import json
 import pathlib
+import re
 import sys
 
 roots = [pathlib.Path(a) for a in sys.argv[1:]] or [pathlib.Path("target/criterion")]
+for r in roots:
+    if not r.is_dir():
+        print(f"ratios.py: no directory {r}", file=sys.stderr)
+
+N = 1024  # elements per pass in every group but throughput_1m
+
+OPS = ["mul", "rotate", "rotate_inverse", "to_rotation_matrix", "from_rotation_matrix",
+       "normalize", "slerp_shortest", "from_rotation_vector", "step", "integrate", "exp", "log"]
+NEW_OPS = ["to_rotation_vector", "pow", "slerp"]
+OURS = ["sv_f64", "vs_f64", "sv_f32", "vs_f32"]
+PEERS = ["glam_f32", "glam_f64", "nalgebra_f32", "nalgebra_f64"]
 
 
 def one_ns(est):
@@ -26,43 +41,116 @@ def one_ns(est):
     return (e["median"] if "median" in e else e["min"])["point_estimate"]
 
 
-def mean_ns(path):
-    """The time of `path` (group/contender, relative to a root): the least over the roots."""
-    times = [one_ns(r / path / "new" / "estimates.json") for r in roots
-             if (r / path / "new" / "estimates.json").exists()]
+def estimates(group, contender):
+    """The file of `group`/`contender` in each root (a `/` in a name is `_` on disk, as
+    criterion writes it)."""
+    rel = pathlib.Path(group.replace("/", "_")) / contender.replace("/", "_") / "new"
+    return [r / rel / "estimates.json" for r in roots]
+
+
+def ns(group, contender):
+    """The time of `group`/`contender`: the least over the roots, None where none has it."""
+    times = [one_ns(f) for f in estimates(group, contender) if f.exists()]
     return min(times) if times else None
 
 
-OPS = ["mul", "rotate", "rotate_inverse", "to_rotation_matrix", "from_rotation_matrix",
-       "normalize", "slerp_shortest", "from_rotation_vector", "step", "integrate", "exp", "log"]
+def lock_versions(names):
+    """The versions of the peers that the quatspec crate depends on, from Cargo.lock at the
+    workspace root (a name can appear there in several versions, for other crates)."""
+    lock = pathlib.Path(__file__).resolve().parents[2] / "Cargo.lock"
+    try:
+        text = lock.read_text()
+    except OSError:
+        return {n: "(no Cargo.lock)" for n in names}
+    packages = []
+    for block in text.split("[[package]]")[1:]:
+        name = re.search(r'^name = "([^"]+)"', block, re.M)
+        version = re.search(r'^version = "([^"]+)"', block, re.M)
+        deps = re.search(r"^dependencies = \[(.*?)\]", block, re.M | re.S)
+        packages.append((name.group(1) if name else "", version.group(1) if version else "",
+                         re.findall(r'"([^"]+)"', deps.group(1)) if deps else []))
+    ours = next((deps for n, _, deps in packages if n == "quatspec"), [])
+    found = {}
+    for n in names:
+        dep = next((d for d in ours if d == n or d.startswith(n + " ")), None)
+        if dep and " " in dep:
+            found[n] = dep.split(" ")[1]
+        else:
+            versions = [v for p, v, _ in packages if p == n]
+            found[n] = ", ".join(versions) if versions else "(not in Cargo.lock)"
+    return found
 
-rows = []
+
+def ratio(ours, peer):
+    return f"{ours / peer:.2f}" if ours is not None and peer else "n/a"
+
+
+def fastest(t, peers):
+    """The fastest of `peers` ((label, contender) pairs) measured in `t`, as (label, ns)."""
+    have = [(label, t[c]) for label, c in peers if t.get(c)]
+    return min(have, key=lambda kv: kv[1]) if have else None
+
+
+def measured(t):
+    return any(v is not None for v in t.values())
+
+
+PEERS64 = [("glam", "glam_f64"), ("nalgebra", "nalgebra_f64")]
+PEERS32 = [("glam", "glam_f32"), ("nalgebra", "nalgebra_f32")]
+
+
+def call_table(title, ops):
+    """Ours against the fastest peer of each precision, glam and nalgebra in both."""
+    print(title)
+    print()
+    print("| operation | sv f64 | vs f64 | fastest f64 peer | sv f32 | vs f32 | fastest f32 peer |")
+    print("|---|---|---|---|---|---|---|")
+    for op in ops:
+        t = {c: ns(op, c) for c in OURS + PEERS}
+        if not measured(t):
+            print(f"| {op} | n/a | n/a | not measured | n/a | n/a | not measured |")
+            continue
+        b64, b32 = fastest(t, PEERS64), fastest(t, PEERS32)
+        p64 = f"{b64[0]} ({b64[1] / N:.2f} ns/op)" if b64 else "none"
+        p32 = f"{b32[0]} ({b32[1] / N:.2f} ns/op)" if b32 else "none"
+        b64, b32 = b64 and b64[1], b32 and b32[1]
+        print(f"| {op} | {ratio(t['sv_f64'], b64)} | {ratio(t['vs_f64'], b64)} | {p64} | "
+              f"{ratio(t['sv_f32'], b32)} | {ratio(t['vs_f32'], b32)} | {p32} |")
+    print()
+
+
+versions = lock_versions(["glam", "nalgebra"])
+print(f"Peers (Cargo.lock): glam {versions['glam']}, nalgebra {versions['nalgebra']}.")
+print("Times from " + ", ".join(str(r) for r in roots)
+      + (" (each contender's fastest over them)." if len(roots) > 1 else "."))
+print()
+
+# The first table as BENCHMARKS.md shows it: f32 against glam's SIMD Quat only.
+print("One call per element. Ratio = ours / the fastest peer: f64 the faster of glam DQuat and "
+      "nalgebra UnitQuaternion<f64>, f32 glam Quat (SIMD).")
+print()
 print("| operation | sv f64 | vs f64 | fastest f64 peer | sv f32 | vs f32 | glam f32 (SIMD) |")
 print("|---|---|---|---|---|---|---|")
 for op in OPS:
-    g = pathlib.Path(op)
-    t = {b: mean_ns(g / b) for b in ["sv_f64", "vs_f64", "sv_f32", "vs_f32", "glam_f32", "glam_f64", "nalgebra_f64"]}
-    peers64 = {k: v for k, v in (("glam", t["glam_f64"]), ("nalgebra", t["nalgebra_f64"])) if v}
-    best64 = min(peers64.items(), key=lambda kv: kv[1]) if peers64 else None
-
-    def r(ours, peer):
-        if ours is None or peer is None:
-            return "n/a"
-        return f"{ours / peer:.2f}"
-
-    p64 = f"{best64[0]} ({best64[1] / 1024:.2f} ns/op)" if best64 else "none"
-    p32 = f"{t['glam_f32'] / 1024:.2f} ns/op" if t["glam_f32"] else "none"
-    b64 = best64[1] if best64 else None
-    print(f"| {op} | {r(t['sv_f64'], b64)} | {r(t['vs_f64'], b64)} | {p64} | "
-          f"{r(t['sv_f32'], t['glam_f32'])} | {r(t['vs_f32'], t['glam_f32'])} | {p32} |")
-
+    t = {c: ns(op, c) for c in OURS + PEERS}
+    b64 = fastest(t, PEERS64)
+    p64 = f"{b64[0]} ({b64[1] / N:.2f} ns/op)" if b64 else "none"
+    p32 = f"{t['glam_f32'] / N:.2f} ns/op" if t["glam_f32"] else "none"
+    b64 = b64 and b64[1]
+    print(f"| {op} | {ratio(t['sv_f64'], b64)} | {ratio(t['vs_f64'], b64)} | {p64} | "
+          f"{ratio(t['sv_f32'], t['glam_f32'])} | {ratio(t['vs_f32'], t['glam_f32'])} | {p32} |")
 print()
+
+call_table("One call per element, the operations added later. Ratio = ours / the fastest peer: "
+           "f64 the faster of glam DQuat and nalgebra UnitQuaternion<f64>, f32 the faster of "
+           "glam Quat (SIMD) and nalgebra UnitQuaternion<f32>. glam has no pow; its "
+           "slerp_long and nalgebra's Unit<Vector4>::slerp of the coordinates stand for slerp.",
+           NEW_OPS)
+
 print("| 1,000,000-element loop | vs f32 / glam f32 |")
 print("|---|---|")
-tp = pathlib.Path("throughput_1m")
 for op in ["mul", "rotate", "normalize"]:
-    ours = mean_ns(tp / f"{op}_vs_f32")
-    peer = mean_ns(tp / f"{op}_glam_f32")
-    ratio = f"{ours / peer:.2f}" if ours and peer else "n/a"
+    ours = ns("throughput_1m", f"{op}/vs_f32")
+    peer = ns("throughput_1m", f"{op}/glam_f32")
     detail = f" ({ours / 1e6:.2f} vs {peer / 1e6:.2f} ns/element)" if ours and peer else ""
-    print(f"| {op} | {ratio}{detail} |")
+    print(f"| {op} | {ratio(ours, peer)}{detail} |")
