@@ -1,9 +1,16 @@
 //! The generated functions against glam and nalgebra, on the same inputs in the same run.
 //!
-//! Each benchmark applies one operation to 1024 independent inputs (criterion reports the time
-//! per 1024; ratios between rows of a group are what matters). `throughput_1m` runs plain loops
-//! over slices of 1,000,000 quaternions. `python3 generated/benches/ratios.py` turns the results
-//! in `target/criterion` into the ratio tables of BENCHMARKS.md.
+//! Two kinds of group, each over 1024 elements per pass (criterion reports the time per 1024;
+//! ratios between rows of a group are what matters), small enough to stay in L2:
+//!
+//! - `<op>` (`mul`, `rotate`, ...): one call per element, each input read through an opaque
+//!   reference, so that no one hoists or vectorizes across elements.
+//! - `loop/<op>`: the same operations in a plain loop over slices, as a user writes it, with
+//!   nothing opaque but the output after the loop: the compiler may vectorize and interleave.
+//!
+//! `throughput_1m` runs plain loops over slices of 1,000,000 quaternions. `python3
+//! generated/benches/ratios.py` turns the results in `target/criterion` into the ratio tables of
+//! BENCHMARKS.md.
 //!
 //! With `QUATSPEC_INTERLEAVED` set (to `all`, or to a comma-separated list of groups), the same
 //! contenders run without criterion, interleaved: in each of at least 12 rounds, spread over 3 s
@@ -12,9 +19,9 @@
 //! On a shared host whose speed drifts, criterion measures one contender after the other and a
 //! drift between them moves their ratio; interleaving spreads every contender over the whole
 //! measurement, and the minimum keeps what other work did not slow. The results go to
-//! `target/interleaved` in criterion's layout: `python3 generated/benches/ratios.py
-//! target/interleaved`. Groups left out of the list keep the results of earlier runs there, as
-//! they do under criterion.
+//! `target/interleaved` in criterion's layout (a `/` in a group's name becomes `_` there, as
+//! criterion writes it): `python3 generated/benches/ratios.py target/interleaved`. Groups left
+//! out of the list keep the results of earlier runs there, as they do under criterion.
 //!
 //! With `QUATSPEC_PROCESSES=n` as well, the interleaved measurement runs in n processes one
 //! after the other, and `target/interleaved` keeps each contender's fastest time over them: a
@@ -267,7 +274,10 @@ fn interleaved(mut g: Group<'_>) {
     }
     let root = interleaved_root();
     for ((name, _), ns) in g.contenders.iter().zip(&best) {
-        let dir = root.join(g.name).join(name.replace('/', "_")).join("new");
+        let dir = root
+            .join(g.name.replace('/', "_"))
+            .join(name.replace('/', "_"))
+            .join("new");
         if let Err(e) = std::fs::create_dir_all(&dir)
             .and_then(|()| std::fs::write(dir.join("estimates.json"), estimate_json(*ns)))
         {
@@ -300,6 +310,71 @@ fn run<'a, I: Copy, O: Copy + Default + 'a>(
     });
 }
 
+/// Adds to `g` a plain loop of `f` over the slice `a`, as a user writes it: no opaque reads,
+/// one store per element, and the output made opaque once after the loop.
+fn loop1<'a, A: Copy, O: Copy + Default + 'a>(
+    g: &mut Group<'a>,
+    name: &str,
+    a: &'a [A],
+    f: impl Fn(A) -> O + 'a,
+) {
+    let mut out = vec![O::default(); a.len()];
+    g.add(name, move || {
+        for (o, a) in out.iter_mut().zip(a) {
+            *o = f(*a);
+        }
+        black_box(&mut out);
+    });
+}
+
+/// [`loop1`] over two slices.
+fn loop2<'a, A: Copy, B: Copy, O: Copy + Default + 'a>(
+    g: &mut Group<'a>,
+    name: &str,
+    a: &'a [A],
+    b: &'a [B],
+    f: impl Fn(A, B) -> O + 'a,
+) {
+    let mut out = vec![O::default(); a.len()];
+    g.add(name, move || {
+        for ((o, a), b) in out.iter_mut().zip(a).zip(b) {
+            *o = f(*a, *b);
+        }
+        black_box(&mut out);
+    });
+}
+
+/// [`loop1`] over three slices.
+fn loop3<'a, A: Copy, B: Copy, C: Copy, O: Copy + Default + 'a>(
+    g: &mut Group<'a>,
+    name: &str,
+    a: &'a [A],
+    b: &'a [B],
+    c: &'a [C],
+    f: impl Fn(A, B, C) -> O + 'a,
+) {
+    let mut out = vec![O::default(); a.len()];
+    g.add(name, move || {
+        for (((o, a), b), c) in out.iter_mut().zip(a).zip(b).zip(c) {
+            *o = f(*a, *b, *c);
+        }
+        black_box(&mut out);
+    });
+}
+
+/// A plain loop ([`loop1`], [`loop2`] or [`loop3`]) of `$body` over the operand slices named.
+macro_rules! plain {
+    ($g:expr, $name:expr, [$a:ident], $body:expr) => {
+        loop1($g, $name, $a, move |$a| $body)
+    };
+    ($g:expr, $name:expr, [$a:ident, $b:ident], $body:expr) => {
+        loop2($g, $name, $a, $b, move |$a, $b| $body)
+    };
+    ($g:expr, $name:expr, [$a:ident, $b:ident, $c:ident], $body:expr) => {
+        loop3($g, $name, $a, $b, $c, move |$a, $b, $c| $body)
+    };
+}
+
 /// The operands `f(i)` of each input index, as one slice.
 fn take<I>(f: impl Fn(usize) -> I) -> Vec<I> {
     (0..N).map(f).collect()
@@ -320,14 +395,23 @@ fn group<'a>(name: &'static str) -> Group<'a> {
 
 /// The four generated modules on one operation: `[a, p]` names the operands it takes (of a, b,
 /// p, w, mm, t), so that only those are stored in its input slice.
+///
+/// `ours!(loop ...)` is the same operation in a plain loop over the operands' slices ([`plain`]).
 macro_rules! ours {
-    ($g:expr, $x:expr, [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {{
-        ours!(@one $g, $x, sv64, p64, w64, m64, t64, "sv_f64", sv::f64, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
-        ours!(@one $g, $x, vs64, p64, w64, m64, t64, "vs_f64", vs::f64, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
-        ours!(@one $g, $x, sv32, p32, w32, m32, t32, "sv_f32", sv::f32, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
-        ours!(@one $g, $x, vs32, p32, w32, m32, t32, "vs_f32", vs::f32, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
+    // The arms that begin with a word come first: `loop` would begin an expression.
+    (loop $g:expr, $x:expr, [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {
+        ours!(@all loop, $g, $x, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body)
+    };
+    ($g:expr, $x:expr, [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {
+        ours!(@all run, $g, $x, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body)
+    };
+    (@all $mode:ident, $g:expr, $x:expr, [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {{
+        ours!(@one $mode, $g, $x, sv64, p64, w64, m64, t64, "sv_f64", sv::f64, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
+        ours!(@one $mode, $g, $x, vs64, p64, w64, m64, t64, "vs_f64", vs::f64, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
+        ours!(@one $mode, $g, $x, sv32, p32, w32, m32, t32, "sv_f32", sv::f32, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
+        ours!(@one $mode, $g, $x, vs32, p32, w32, m32, t32, "vs_f32", vs::f32, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body);
     }};
-    (@one $g:expr, $x:expr, $q:ident, $pf:ident, $wf:ident, $mf:ident, $tf:ident, $name:expr, $module:path,
+    (@one run, $g:expr, $x:expr, $q:ident, $pf:ident, $wf:ident, $mf:ident, $tf:ident, $name:expr, $module:path,
      [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {{
         use $module as $m;
         let (qa, qb) = &$x.$q;
@@ -339,6 +423,20 @@ macro_rules! ours {
         });
         run(&mut $g, $name, inputs, |($($u),*)| $body);
     }};
+    // The operands as whole slices, borrowed from the forms.
+    (@one $mode:ident, $g:expr, $x:expr, $q:ident, $pf:ident, $wf:ident, $mf:ident, $tf:ident, $name:expr, $module:path,
+     [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {{
+        use $module as $m;
+        let (qa, qb) = &$x.$q;
+        let ($a, $b, $p, $w, $mm, $t) = (
+            &qa[..], &qb[..], &$x.$pf[..], &$x.$wf[..], &$x.$mf[..], &$x.$tf[..],
+        );
+        let _ = ($a, $b, $p, $w, $mm, $t);
+        ours!(@pass $mode, &mut $g, $name, [$($u),*], $body);
+    }};
+    (@pass loop, $g:expr, $name:expr, [$($u:ident),*], $body:expr) => {
+        plain!($g, $name, [$($u),*], $body)
+    };
 }
 
 fn bench_ops(c: &mut Criterion) {
@@ -514,6 +612,172 @@ fn slerp_long<T: nalgebra::RealField + Copy>(
     UnitQuaternion::new_unchecked(Quaternion::from(v.into_inner()))
 }
 
+/// The operations of [`bench_ops`] in plain loops over slices (`loop/<op>`): ours in the four
+/// modules, the peers in f32 and f64 where they have the operation.
+fn bench_loops(c: &mut Criterion) {
+    let x = forms(&inputs(N, 7));
+    let (ga, gb, gp, gw, gm) = &x.glam32;
+    let (da, db, dp, dw, dm) = &x.glam64;
+    let (na, nb, np, nw, nm) = &x.na;
+    let (n32a, n32b, n32p, n32w, n32m) = &x.na32;
+    let (t32, t64) = (&x.t32[..], &x.t64[..]);
+
+    let mut g = group("loop/mul");
+    ours!(loop g, x, [a, b], |m, a, b, p, w, mm, t| m::mul(a, b));
+    loop2(&mut g, "glam_f32", ga, gb, |a, b| a * b);
+    loop2(&mut g, "glam_f64", da, db, |a, b| a * b);
+    loop2(&mut g, "nalgebra_f32", n32a, n32b, |a, b| a * b);
+    loop2(&mut g, "nalgebra_f64", na, nb, |a, b| a * b);
+    g.finish(c);
+
+    let mut g = group("loop/rotate");
+    ours!(loop g, x, [a, p], |m, a, b, p, w, mm, t| m::rotate(a, p));
+    loop2(&mut g, "glam_f32", ga, gp, |a, p| a * p);
+    loop2(&mut g, "glam_f64", da, dp, |a, p| a * p);
+    loop2(&mut g, "nalgebra_f32", n32a, n32p, |a, p| a * p);
+    loop2(&mut g, "nalgebra_f64", na, np, |a, p| a * p);
+    g.finish(c);
+
+    let mut g = group("loop/rotate_inverse");
+    ours!(loop g, x, [a, p], |m, a, b, p, w, mm, t| m::rotate_inverse(a, p));
+    loop2(&mut g, "glam_f32", ga, gp, |a, p| a.conjugate() * p);
+    loop2(&mut g, "glam_f64", da, dp, |a, p| a.conjugate() * p);
+    loop2(&mut g, "nalgebra_f32", n32a, n32p, |a, p| {
+        a.inverse_transform_vector(&p)
+    });
+    loop2(&mut g, "nalgebra_f64", na, np, |a, p| {
+        a.inverse_transform_vector(&p)
+    });
+    g.finish(c);
+
+    let mut g = group("loop/to_rotation_matrix");
+    ours!(loop g, x, [a], |m, a, b, p, w, mm, t| m::to_rotation_matrix(a));
+    loop1(&mut g, "glam_f32", ga, Mat3::from_quat);
+    loop1(&mut g, "glam_f64", da, DMat3::from_quat);
+    loop1(&mut g, "nalgebra_f32", n32a, |a| a.to_rotation_matrix());
+    loop1(&mut g, "nalgebra_f64", na, |a| a.to_rotation_matrix());
+    g.finish(c);
+
+    let mut g = group("loop/from_rotation_matrix");
+    ours!(loop g, x, [mm], |m, a, b, p, w, mm, t| m::from_rotation_matrix(mm));
+    loop1(&mut g, "glam_f32", gm, |m| Quat::from_mat3(&m));
+    loop1(&mut g, "glam_f64", dm, |m| DQuat::from_mat3(&m));
+    loop1(&mut g, "nalgebra_f32", n32m, |m| {
+        UnitQuaternion::from_rotation_matrix(&m)
+    });
+    loop1(&mut g, "nalgebra_f64", nm, |m| {
+        UnitQuaternion::from_rotation_matrix(&m)
+    });
+    g.finish(c);
+
+    let mut g = group("loop/normalize");
+    ours!(loop g, x, [a], |m, a, b, p, w, mm, t| m::normalize(a));
+    loop1(&mut g, "glam_f32", ga, |a| a.normalize());
+    loop1(&mut g, "glam_f64", da, |a| a.normalize());
+    loop1(&mut g, "nalgebra_f32", n32a, |a| {
+        UnitQuaternion::new_normalize(*a.quaternion())
+    });
+    loop1(&mut g, "nalgebra_f64", na, |a| {
+        UnitQuaternion::new_normalize(*a.quaternion())
+    });
+    g.finish(c);
+
+    let mut g = group("loop/slerp_shortest");
+    ours!(loop g, x, [a, b, t], |m, a, b, p, w, mm, t| m::slerp_shortest(a, b, t));
+    loop3(&mut g, "glam_f32", ga, gb, t32, |a, b, t| a.slerp(b, t));
+    loop3(&mut g, "glam_f64", da, db, t64, |a, b, t| a.slerp(b, t));
+    loop3(&mut g, "nalgebra_f32", n32a, n32b, t32, |a, b, t| {
+        a.slerp(&b, t)
+    });
+    loop3(&mut g, "nalgebra_f64", na, nb, t64, |a, b, t| {
+        a.slerp(&b, t)
+    });
+    g.finish(c);
+
+    let mut g = group("loop/from_rotation_vector");
+    ours!(loop g, x, [p], |m, a, b, p, w, mm, t| m::from_rotation_vector(p));
+    loop1(&mut g, "glam_f32", gp, Quat::from_scaled_axis);
+    loop1(&mut g, "glam_f64", dp, DQuat::from_scaled_axis);
+    loop1(
+        &mut g,
+        "nalgebra_f32",
+        n32p,
+        UnitQuaternion::from_scaled_axis,
+    );
+    loop1(&mut g, "nalgebra_f64", np, UnitQuaternion::from_scaled_axis);
+    g.finish(c);
+
+    let mut g = group("loop/step");
+    ours!(loop g, x, [a, w, t], |m, a, b, p, w, mm, t| m::step(a, w, t));
+    loop3(&mut g, "glam_f32", ga, gw, t32, |a, w, t| {
+        Quat::from_scaled_axis(w * t) * a
+    });
+    loop3(&mut g, "glam_f64", da, dw, t64, |a, w, t| {
+        DQuat::from_scaled_axis(w * t) * a
+    });
+    loop3(&mut g, "nalgebra_f32", n32a, n32w, t32, |a, w, t| {
+        UnitQuaternion::from_scaled_axis(w * t) * a
+    });
+    loop3(&mut g, "nalgebra_f64", na, nw, t64, |a, w, t| {
+        UnitQuaternion::from_scaled_axis(w * t) * a
+    });
+    g.finish(c);
+
+    let mut g = group("loop/integrate");
+    ours!(loop g, x, [a, w, t], |m, a, b, p, w, mm, t| m::integrate(a, w, t));
+    loop3(&mut g, "glam_f32", ga, gw, t32, |a, w, t| {
+        Quat::from_scaled_axis(w * t) * a
+    });
+    loop3(&mut g, "glam_f64", da, dw, t64, |a, w, t| {
+        DQuat::from_scaled_axis(w * t) * a
+    });
+    loop3(&mut g, "nalgebra_f32", n32a, n32w, t32, |a, w, t| {
+        UnitQuaternion::from_scaled_axis(w * t) * a
+    });
+    loop3(&mut g, "nalgebra_f64", na, nw, t64, |a, w, t| {
+        UnitQuaternion::from_scaled_axis(w * t) * a
+    });
+    g.finish(c);
+
+    let mut g = group("loop/exp");
+    ours!(loop g, x, [a], |m, a, b, p, w, mm, t| m::exp(a));
+    loop1(&mut g, "nalgebra_f32", n32a, |a| a.quaternion().exp());
+    loop1(&mut g, "nalgebra_f64", na, |a| a.quaternion().exp());
+    g.finish(c);
+
+    let mut g = group("loop/log");
+    ours!(loop g, x, [a], |m, a, b, p, w, mm, t| m::log(a));
+    loop1(&mut g, "nalgebra_f32", n32a, |a| a.quaternion().ln());
+    loop1(&mut g, "nalgebra_f64", na, |a| a.quaternion().ln());
+    g.finish(c);
+
+    let mut g = group("loop/to_rotation_vector");
+    ours!(loop g, x, [a], |m, a, b, p, w, mm, t| m::to_rotation_vector(a));
+    loop1(&mut g, "glam_f32", ga, |a| a.to_scaled_axis());
+    loop1(&mut g, "glam_f64", da, |a| a.to_scaled_axis());
+    loop1(&mut g, "nalgebra_f32", n32a, |a| a.scaled_axis());
+    loop1(&mut g, "nalgebra_f64", na, |a| a.scaled_axis());
+    g.finish(c);
+
+    let mut g = group("loop/pow");
+    ours!(loop g, x, [a, t], |m, a, b, p, w, mm, t| m::pow(a, t));
+    loop2(&mut g, "nalgebra_f32", n32a, t32, |a, t| a.powf(t));
+    loop2(&mut g, "nalgebra_f64", na, t64, |a, t| a.powf(t));
+    g.finish(c);
+
+    let mut g = group("loop/slerp");
+    ours!(loop g, x, [a, b, t], |m, a, b, p, w, mm, t| m::slerp(a, b, t));
+    loop3(&mut g, "glam_f32", ga, gb, t32, |a, b, t| {
+        a.slerp_long(b, t)
+    });
+    loop3(&mut g, "glam_f64", da, db, t64, |a, b, t| {
+        a.slerp_long(b, t)
+    });
+    loop3(&mut g, "nalgebra_f32", n32a, n32b, t32, slerp_long);
+    loop3(&mut g, "nalgebra_f64", na, nb, t64, slerp_long);
+    g.finish(c);
+}
+
 const BIG: usize = 1_000_000;
 
 fn bench_throughput(c: &mut Criterion) {
@@ -588,6 +852,7 @@ fn main() {
     }
     let mut c = Criterion::default().configure_from_args();
     bench_ops(&mut c);
+    bench_loops(&mut c);
     bench_throughput(&mut c);
     match std::env::var("QUATSPEC_INTERLEAVED") {
         Err(_) => c.final_summary(),

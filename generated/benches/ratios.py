@@ -2,10 +2,10 @@
 """Ratio tables of the last `cargo bench -p quatspec` run, from target/criterion.
 
 Ratio = our median time / the fastest peer's median time in the same run: for f64 the faster of glam DQuat
-and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat (and in the table of the operations
-added later, nalgebra's UnitQuaternion<f32> too).
-<= 1.00 meets the goal. The tables: one call per element (`<op>` groups) and the
-1,000,000-element loops (`throughput_1m`). A group that was not measured prints n/a.
+and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat (and in the tables of the operations
+added later and of the plain loops, nalgebra's UnitQuaternion<f32> too).
+<= 1.00 meets the goal. The tables: one call per element (`<op>` groups), the same operations
+in plain loops over slices (`loop/<op>`), and the 1,000,000-element loops (`throughput_1m`). A group that was not measured prints n/a.
 
 `python3 generated/benches/ratios.py target/interleaved`: the same tables from the interleaved
 measurement (`QUATSPEC_INTERLEAVED=all cargo bench -p quatspec --bench ops`), which records
@@ -99,14 +99,14 @@ PEERS64 = [("glam", "glam_f64"), ("nalgebra", "nalgebra_f64")]
 PEERS32 = [("glam", "glam_f32"), ("nalgebra", "nalgebra_f32")]
 
 
-def call_table(title, ops):
+def call_table(title, ops, prefix=""):
     """Ours against the fastest peer of each precision, glam and nalgebra in both."""
     print(title)
     print()
     print("| operation | sv f64 | vs f64 | fastest f64 peer | sv f32 | vs f32 | fastest f32 peer |")
     print("|---|---|---|---|---|---|---|")
     for op in ops:
-        t = {c: ns(op, c) for c in OURS + PEERS}
+        t = {c: ns(prefix + op, c) for c in OURS + PEERS}
         if not measured(t):
             print(f"| {op} | n/a | n/a | not measured | n/a | n/a | not measured |")
             continue
@@ -146,6 +146,11 @@ call_table("One call per element, the operations added later. Ratio = ours / the
            "glam Quat (SIMD) and nalgebra UnitQuaternion<f32>. glam has no pow; its "
            "slerp_long and nalgebra's Unit<Vector4>::slerp of the coordinates stand for slerp.",
            NEW_OPS)
+
+call_table("Plain loops over slices of 1024 (`loop/<op>`). Ratio = ours / the fastest peer: f64 "
+           "the faster of glam DQuat and nalgebra UnitQuaternion<f64>, f32 the faster of glam "
+           "Quat (SIMD) and nalgebra UnitQuaternion<f32>.",
+           OPS + NEW_OPS, prefix="loop/")
 
 print("| 1,000,000-element loop | vs f32 / glam f32 |")
 print("|---|---|")
