@@ -1,12 +1,15 @@
 //! The generated functions against glam and nalgebra, on the same inputs in the same run.
 //!
-//! Two kinds of group, each over 1024 elements per pass (criterion reports the time per 1024;
+//! Three kinds of group, each over 1024 elements per pass (criterion reports the time per 1024;
 //! ratios between rows of a group are what matters), small enough to stay in L2:
 //!
 //! - `<op>` (`mul`, `rotate`, ...): one call per element, each input read through an opaque
 //!   reference, so that no one hoists or vectorizes across elements.
 //! - `loop/<op>`: the same operations in a plain loop over slices, as a user writes it, with
 //!   nothing opaque but the output after the loop: the compiler may vectorize and interleave.
+//! - `batch/<function>`: the modules' batch functions (`mul_slice`, `rotate_many`, ...) against
+//!   the peers' plain loops for the same operation, and for `rotate_many` also against the
+//!   matrix built once and applied to every point.
 //!
 //! `throughput_1m` runs plain loops over slices of 1,000,000 quaternions. `python3
 //! generated/benches/ratios.py` turns the results in `target/criterion` into the ratio tables of
@@ -362,6 +365,16 @@ fn loop3<'a, A: Copy, B: Copy, C: Copy, O: Copy + Default + 'a>(
     });
 }
 
+/// Adds to `g` the pass `f(out)`, a call of a batch function (or a loop) that fills the N
+/// elements of `out`, made opaque after the pass.
+fn batch<'a, O: Copy + Default + 'a>(g: &mut Group<'a>, name: &str, f: impl Fn(&mut [O]) + 'a) {
+    let mut out = vec![O::default(); N];
+    g.add(name, move || {
+        f(&mut out);
+        black_box(&mut out);
+    });
+}
+
 /// A plain loop ([`loop1`], [`loop2`] or [`loop3`]) of `$body` over the operand slices named.
 macro_rules! plain {
     ($g:expr, $name:expr, [$a:ident], $body:expr) => {
@@ -396,11 +409,16 @@ fn group<'a>(name: &'static str) -> Group<'a> {
 /// The four generated modules on one operation: `[a, p]` names the operands it takes (of a, b,
 /// p, w, mm, t), so that only those are stored in its input slice.
 ///
-/// `ours!(loop ...)` is the same operation in a plain loop over the operands' slices ([`plain`]).
+/// `ours!(loop ...)` is the same operation in a plain loop over the operands' slices ([`plain`]);
+/// `ours!(batch g, x, |m, a, b, p, w, mm, t, out| body)` is a pass of `body` ([`batch`]), with
+/// a, b, ... the whole slices and `out` the output slice.
 macro_rules! ours {
     // The arms that begin with a word come first: `loop` would begin an expression.
     (loop $g:expr, $x:expr, [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {
         ours!(@all loop, $g, $x, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body)
+    };
+    (batch $g:expr, $x:expr, |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident, $out:ident| $body:expr) => {
+        ours!(@all batch, $g, $x, [$out], |$m, $a, $b, $p, $w, $mm, $t| $body)
     };
     ($g:expr, $x:expr, [$($u:ident),*], |$m:ident, $a:ident, $b:ident, $p:ident, $w:ident, $mm:ident, $t:ident| $body:expr) => {
         ours!(@all run, $g, $x, [$($u),*], |$m, $a, $b, $p, $w, $mm, $t| $body)
@@ -436,6 +454,9 @@ macro_rules! ours {
     }};
     (@pass loop, $g:expr, $name:expr, [$($u:ident),*], $body:expr) => {
         plain!($g, $name, [$($u),*], $body)
+    };
+    (@pass batch, $g:expr, $name:expr, [$out:ident], $body:expr) => {
+        batch($g, $name, move |$out| $body)
     };
 }
 
@@ -778,6 +799,108 @@ fn bench_loops(c: &mut Criterion) {
     g.finish(c);
 }
 
+/// The modules' batch functions (`batch/<function>`) against the peers' plain loops for the
+/// same operation, as in [`bench_loops`]; for `rotate_many` also against the loop that builds
+/// the rotation matrix once and multiplies every point by it.
+fn bench_batch(c: &mut Criterion) {
+    let x = forms(&inputs(N, 7));
+    let (ga, gb, gp, ..) = &x.glam32;
+    let (da, db, dp, ..) = &x.glam64;
+    let (na, nb, np, ..) = &x.na;
+    let (n32a, n32b, n32p, ..) = &x.na32;
+    let (t32, t64) = (&x.t32[..], &x.t64[..]);
+
+    let mut g = group("batch/mul_slice");
+    ours!(batch g, x, |m, a, b, p, w, mm, t, out| m::mul_slice(a, b, out));
+    loop2(&mut g, "glam_f32", ga, gb, |a, b| a * b);
+    loop2(&mut g, "glam_f64", da, db, |a, b| a * b);
+    loop2(&mut g, "nalgebra_f32", n32a, n32b, |a, b| a * b);
+    loop2(&mut g, "nalgebra_f64", na, nb, |a, b| a * b);
+    g.finish(c);
+
+    let mut g = group("batch/rotate_slice");
+    ours!(batch g, x, |m, a, b, p, w, mm, t, out| m::rotate_slice(a, p, out));
+    loop2(&mut g, "glam_f32", ga, gp, |a, p| a * p);
+    loop2(&mut g, "glam_f64", da, dp, |a, p| a * p);
+    loop2(&mut g, "nalgebra_f32", n32a, n32p, |a, p| a * p);
+    loop2(&mut g, "nalgebra_f64", na, np, |a, p| a * p);
+    g.finish(c);
+
+    // One rotation (the first of a) of every point.
+    let mut g = group("batch/rotate_many");
+    ours!(batch g, x, |m, a, b, p, w, mm, t, out| m::rotate_many(a[0], p, out));
+    let (q32, q64, qn32, qn64) = (ga[0], da[0], n32a[0], na[0]);
+    loop1(&mut g, "glam_f32", gp, move |p| q32 * p);
+    loop1(&mut g, "glam_f64", dp, move |p| q64 * p);
+    loop1(&mut g, "nalgebra_f32", n32p, move |p| qn32 * p);
+    loop1(&mut g, "nalgebra_f64", np, move |p| qn64 * p);
+    batch(&mut g, "glam_mat_f32", move |out: &mut [Vec3]| {
+        let r = Mat3::from_quat(q32);
+        for (o, p) in out.iter_mut().zip(gp) {
+            *o = r * *p;
+        }
+    });
+    batch(&mut g, "glam_mat_f64", move |out: &mut [DVec3]| {
+        let r = DMat3::from_quat(q64);
+        for (o, p) in out.iter_mut().zip(dp) {
+            *o = r * *p;
+        }
+    });
+    batch(
+        &mut g,
+        "nalgebra_mat_f32",
+        move |out: &mut [Vector3<f32>]| {
+            let r = qn32.to_rotation_matrix();
+            for (o, p) in out.iter_mut().zip(n32p) {
+                *o = r * p;
+            }
+        },
+    );
+    batch(
+        &mut g,
+        "nalgebra_mat_f64",
+        move |out: &mut [Vector3<f64>]| {
+            let r = qn64.to_rotation_matrix();
+            for (o, p) in out.iter_mut().zip(np) {
+                *o = r * p;
+            }
+        },
+    );
+    g.finish(c);
+
+    let mut g = group("batch/normalize_slice");
+    ours!(batch g, x, |m, a, b, p, w, mm, t, out| m::normalize_slice(a, out));
+    loop1(&mut g, "glam_f32", ga, |a| a.normalize());
+    loop1(&mut g, "glam_f64", da, |a| a.normalize());
+    loop1(&mut g, "nalgebra_f32", n32a, |a| {
+        UnitQuaternion::new_normalize(*a.quaternion())
+    });
+    loop1(&mut g, "nalgebra_f64", na, |a| {
+        UnitQuaternion::new_normalize(*a.quaternion())
+    });
+    g.finish(c);
+
+    let mut g = group("batch/to_rotation_matrix_slice");
+    ours!(batch g, x, |m, a, b, p, w, mm, t, out| m::to_rotation_matrix_slice(a, out));
+    loop1(&mut g, "glam_f32", ga, Mat3::from_quat);
+    loop1(&mut g, "glam_f64", da, DMat3::from_quat);
+    loop1(&mut g, "nalgebra_f32", n32a, |a| a.to_rotation_matrix());
+    loop1(&mut g, "nalgebra_f64", na, |a| a.to_rotation_matrix());
+    g.finish(c);
+
+    let mut g = group("batch/slerp_shortest_slice");
+    ours!(batch g, x, |m, a, b, p, w, mm, t, out| m::slerp_shortest_slice(a, b, t, out));
+    loop3(&mut g, "glam_f32", ga, gb, t32, |a, b, t| a.slerp(b, t));
+    loop3(&mut g, "glam_f64", da, db, t64, |a, b, t| a.slerp(b, t));
+    loop3(&mut g, "nalgebra_f32", n32a, n32b, t32, |a, b, t| {
+        a.slerp(&b, t)
+    });
+    loop3(&mut g, "nalgebra_f64", na, nb, t64, |a, b, t| {
+        a.slerp(&b, t)
+    });
+    g.finish(c);
+}
+
 const BIG: usize = 1_000_000;
 
 fn bench_throughput(c: &mut Criterion) {
@@ -853,6 +976,7 @@ fn main() {
     let mut c = Criterion::default().configure_from_args();
     bench_ops(&mut c);
     bench_loops(&mut c);
+    bench_batch(&mut c);
     bench_throughput(&mut c);
     match std::env::var("QUATSPEC_INTERLEAVED") {
         Err(_) => c.final_summary(),

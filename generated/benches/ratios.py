@@ -3,9 +3,10 @@
 
 Ratio = our median time / the fastest peer's median time in the same run: for f64 the faster of glam DQuat
 and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat (and in the tables of the operations
-added later and of the plain loops, nalgebra's UnitQuaternion<f32> too).
+added later, of the plain loops and of the batch functions, nalgebra's UnitQuaternion<f32> too).
 <= 1.00 meets the goal. The tables: one call per element (`<op>` groups), the same operations
-in plain loops over slices (`loop/<op>`), and the 1,000,000-element loops (`throughput_1m`). A group that was not measured prints n/a.
+in plain loops over slices (`loop/<op>`), the batch functions (`batch/<function>`), and the
+1,000,000-element loops (`throughput_1m`). A group that was not measured prints n/a.
 
 `python3 generated/benches/ratios.py target/interleaved`: the same tables from the interleaved
 measurement (`QUATSPEC_INTERLEAVED=all cargo bench -p quatspec --bench ops`), which records
@@ -30,8 +31,11 @@ N = 1024  # elements per pass in every group but throughput_1m
 OPS = ["mul", "rotate", "rotate_inverse", "to_rotation_matrix", "from_rotation_matrix",
        "normalize", "slerp_shortest", "from_rotation_vector", "step", "integrate", "exp", "log"]
 NEW_OPS = ["to_rotation_vector", "pow", "slerp"]
+BATCH = ["mul_slice", "rotate_slice", "rotate_many", "normalize_slice",
+         "to_rotation_matrix_slice", "slerp_shortest_slice"]
 OURS = ["sv_f64", "vs_f64", "sv_f32", "vs_f32"]
-PEERS = ["glam_f32", "glam_f64", "nalgebra_f32", "nalgebra_f64"]
+PEERS = ["glam_f32", "glam_f64", "nalgebra_f32", "nalgebra_f64",
+         "glam_mat_f32", "glam_mat_f64", "nalgebra_mat_f32", "nalgebra_mat_f64"]
 
 
 def one_ns(est):
@@ -151,6 +155,29 @@ call_table("Plain loops over slices of 1024 (`loop/<op>`). Ratio = ours / the fa
            "the faster of glam DQuat and nalgebra UnitQuaternion<f64>, f32 the faster of glam "
            "Quat (SIMD) and nalgebra UnitQuaternion<f32>.",
            OPS + NEW_OPS, prefix="loop/")
+
+print("Batch functions over 1024 elements (`batch/<function>`): ours, and ours / each peer's "
+      "plain loop of the same precision (the peer's ns/element in brackets). For rotate_many "
+      "the matrix loops build the rotation matrix once and multiply every point by it.")
+print()
+print("| function | module | ns/element | / glam loop | / nalgebra loop | / glam matrix loop "
+      "| / nalgebra matrix loop |")
+print("|---|---|---|---|---|---|---|")
+for fn in BATCH:
+    g = "batch/" + fn
+    for m in OURS:
+        bits = m.split("_")[1]
+        ours = ns(g, m)
+        cells = []
+        for peer in ["glam", "nalgebra", "glam_mat", "nalgebra_mat"]:
+            if peer.endswith("_mat") and fn != "rotate_many":
+                cells.append("")
+                continue
+            p = ns(g, f"{peer}_{bits}")
+            cells.append(f"{ratio(ours, p)} ({p / N:.2f} ns)" if p else "n/a")
+        own = f"{ours / N:.2f}" if ours else "n/a"
+        print(f"| {fn} | {m.replace('_', ' ')} | {own} | " + " | ".join(cells) + " |")
+print()
 
 print("| 1,000,000-element loop | vs f32 / glam f32 |")
 print("|---|---|")
