@@ -30,6 +30,10 @@
 //! after the other, and `target/interleaved` keeps each contender's fastest time over them: a
 //! contender's time is steady within a process but moves between processes with where the
 //! loader places the code.
+//!
+//! `ops_shifted.rs` is this file again in a second binary whose code lands at other addresses;
+//! it writes to `target/interleaved-shifted` (and `target/criterion-shifted`), and `ratios.py`
+//! given both roots prints how far each contender's time moved between the two binaries.
 
 // `ours!` writes a one-operand tuple as `(a)`.
 #![allow(unused_parens)]
@@ -969,11 +973,28 @@ fn bench_throughput(c: &mut Criterion) {
 /// The names of the groups, as they are measured (for the interleaved mode's check of its list).
 static GROUPS: std::sync::Mutex<Vec<&'static str>> = std::sync::Mutex::new(Vec::new());
 
+/// What the names of the directories the measurements write in the target directory end with:
+/// `interleaved` and `criterion` here, `interleaved-shifted` and `criterion-shifted` for
+/// ops_shifted.rs, the same benchmark from another binary.
+static SUFFIX: std::sync::OnceLock<&'static str> = std::sync::OnceLock::new();
+
+// Where ops_shifted.rs includes this file as a module, its own `main` calls `measure`.
+#[allow(dead_code)]
 fn main() {
+    measure("");
+}
+
+/// The benchmark, its results in the directories named with `suffix` (see [`SUFFIX`]).
+pub fn measure(suffix: &'static str) {
+    let _ = SUFFIX.set(suffix);
     if let Some(n) = processes() {
         return in_processes(n);
     }
-    let mut c = Criterion::default().configure_from_args();
+    let mut c = Criterion::default();
+    if !suffix.is_empty() {
+        c = c.output_directory(&target_dir().join(format!("criterion{suffix}")));
+    }
+    let mut c = c.configure_from_args();
     bench_ops(&mut c);
     bench_loops(&mut c);
     bench_batch(&mut c);
@@ -1074,13 +1095,18 @@ fn estimates(root: &std::path::Path) -> Vec<std::path::PathBuf> {
     out
 }
 
-/// Where the interleaved measurement writes: `<target>/interleaved`, the bench running as
-/// `<target>/release/deps/ops-<hash>`.
-fn interleaved_root() -> std::path::PathBuf {
+/// The target directory: the bench runs as `<target>/release/deps/ops-<hash>`.
+fn target_dir() -> std::path::PathBuf {
     std::env::current_exe()
         .ok()
-        .and_then(|exe| exe.ancestors().nth(3).map(|t| t.join("interleaved")))
-        .unwrap_or_else(|| "target/interleaved".into())
+        .and_then(|exe| exe.ancestors().nth(3).map(|t| t.to_path_buf()))
+        .unwrap_or_else(|| "target".into())
+}
+
+/// Where the interleaved measurement writes: `<target>/interleaved` (with [`SUFFIX`]).
+fn interleaved_root() -> std::path::PathBuf {
+    let suffix = SUFFIX.get().copied().unwrap_or("");
+    target_dir().join(format!("interleaved{suffix}"))
 }
 
 /// A contender's fastest time per pass (ns) in criterion's layout of `estimates.json`.

@@ -12,9 +12,12 @@ in plain loops over slices (`loop/<op>`), the batch functions (`batch/<function>
 measurement (`QUATSPEC_INTERLEAVED=all cargo bench -p quatspec --bench ops`), which records
 each contender's fastest time instead of criterion's median.
 
-With several directories (copies of target/interleaved from runs in separate processes), each
-contender's time is its fastest over them: a contender's time is steady within a process but
-can differ between processes, and the host's noise only ever adds time.
+With several directories (copies of target/interleaved from runs in separate processes, or
+target/interleaved and target/interleaved-shifted, from the second binary `ops_shifted`),
+each contender's time is its fastest over them: a contender's time is steady within a process
+but can differ between processes and binaries, and the host's noise only ever adds time. A
+last table then gives, for each contender of ours, the spread of its time over the
+directories (slowest / fastest), and marks those above 1.15.
 """
 import json
 import pathlib
@@ -27,6 +30,7 @@ for r in roots:
         print(f"ratios.py: no directory {r}", file=sys.stderr)
 
 N = 1024  # elements per pass in every group but throughput_1m
+SPREAD_LIMIT = 1.15
 
 OPS = ["mul", "rotate", "rotate_inverse", "to_rotation_matrix", "from_rotation_matrix",
        "normalize", "slerp_shortest", "from_rotation_vector", "step", "integrate", "exp", "log"]
@@ -52,9 +56,14 @@ def estimates(group, contender):
     return [r / rel / "estimates.json" for r in roots]
 
 
+def per_root(group, contender):
+    """The time (ns per pass) of `group`/`contender` in each root that has it."""
+    return [(f.parents[3], one_ns(f)) for f in estimates(group, contender) if f.exists()]
+
+
 def ns(group, contender):
     """The time of `group`/`contender`: the least over the roots, None where none has it."""
-    times = [one_ns(f) for f in estimates(group, contender) if f.exists()]
+    times = [t for _, t in per_root(group, contender)]
     return min(times) if times else None
 
 
@@ -186,3 +195,49 @@ for op in ["mul", "rotate", "normalize"]:
     peer = ns("throughput_1m", f"{op}/glam_f32")
     detail = f" ({ours / 1e6:.2f} vs {peer / 1e6:.2f} ns/element)" if ours and peer else ""
     print(f"| {op} | {ratio(ours, peer)}{detail} |")
+
+if len(roots) > 1:
+    print()
+    print(f"Placement: each contender's spread over the {len(roots)} directories (slowest / "
+          f"fastest time); ! marks a spread above {SPREAD_LIMIT:.2f}. The last column is the "
+          "largest spread of the group's peers: where they moved as much, the host's load more "
+          "likely moved the group than the placement did.")
+    print()
+    print("| group | sv f64 | vs f64 | sv f32 | vs f32 | peers (largest) |")
+    print("|---|---|---|---|---|---|")
+    flagged = []
+
+    def spread(group, contender):
+        times = per_root(group, contender)
+        if len(times) < 2:
+            return None
+        values = [t for _, t in times]
+        return max(values) / min(values), times
+
+    groups = OPS + NEW_OPS + ["loop/" + op for op in OPS + NEW_OPS] + ["batch/" + f for f in BATCH]
+    missing = []
+    for g in groups:
+        if all(spread(g, c) is None for c in OURS + PEERS):
+            missing.append(g)
+            continue
+        cells = []
+        for m in OURS:
+            s = spread(g, m)
+            if s is None:
+                cells.append("n/a")
+                continue
+            cells.append(f"{s[0]:.2f}" + (" !" if s[0] > SPREAD_LIMIT else ""))
+            if s[0] > SPREAD_LIMIT:
+                flagged.append((g, m, s[1]))
+        peers = [s[0] for s in (spread(g, p) for p in PEERS) if s]
+        top = f"{max(peers):.2f}" if peers else "n/a"
+        print(f"| {g} | " + " | ".join(cells) + f" | {top} |")
+    print()
+    if missing:
+        print("Not measured in two directories: " + ", ".join(missing) + ".")
+    if flagged:
+        print(f"Spread above {SPREAD_LIMIT:.2f} (ns/element in each directory):")
+        for g, m, times in flagged:
+            print(f"- {g} {m}: " + ", ".join(f"{t / N:.2f} ({r})" for r, t in times))
+    else:
+        print(f"No contender of ours moved by more than {SPREAD_LIMIT:.2f}.")
