@@ -7,7 +7,7 @@ use quote::quote;
 use quatspec_core::accuracy::Accuracy;
 use quatspec_core::expand::{expand_entry, expand_with, Expanded};
 use quatspec_core::layout::Layout;
-use quatspec_core::model::{Entry, Spec, Type};
+use quatspec_core::model::{Entry, Func, Spec, Type};
 
 use crate::render::{self, negated_comparison_allow, rust_type};
 use crate::{ast, docs, lanes, plan, Function, OpCount, Scalar};
@@ -87,7 +87,10 @@ pub(crate) fn function_from(
         accuracy,
     };
     let mut doc = docs::function_doc(spec, e, ops, target);
-    let scalar_body = ast::block(stmts, result);
+    let scalar_body = match by_registers(&body, e, scalar) {
+        Some((stmts, call)) => ast::block(stmts, call),
+        None => ast::block(stmts, result),
+    };
     let fn_body = match lane_form {
         None => scalar_body.stmts,
         Some(form) => {
@@ -138,6 +141,56 @@ pub(crate) fn function_from(
         });
     }
     out
+}
+
+/// The body of an `f64` function that calls a float function beyond the square root and
+/// `abs`: its components unpacked, then passed to a local function of them, never inlined.
+///
+/// Such a function is too long for the compiler to inline, and an `[f64; 4]` (or `[f64; 3]`)
+/// argument then goes through memory: the caller stores it as two 16-byte halves, and where the
+/// callee loads two components that straddle them (q_x, q_y of the sv layout, at offset 8), the
+/// load waits for both stores instead of being forwarded from one. `sv::f64::to_rotation_vector`
+/// took 43 ns where `vs` took 19 in the benchmark. Scalars are passed in registers.
+fn by_registers(
+    plan: &plan::Plan,
+    e: &Entry,
+    scalar: Scalar,
+) -> Option<(Vec<syn::Stmt>, syn::Expr)> {
+    let long = plan
+        .funcs()
+        .iter()
+        .any(|f| !matches!(f, Func::Sqrt | Func::Abs | Func::Min | Func::Max));
+    let in_memory = e.params.iter().any(|p| p.ty != Type::Scalar);
+    if scalar != Scalar::F64 || !long || !in_memory {
+        return None;
+    }
+    let (stmts, value) = render::scalar::result_of_components(plan, e.ret, scalar);
+    let names = render::scalar::components(plan, &e.params);
+    let sig = ast::Signature {
+        public: false,
+        name: "components",
+        params: names
+            .iter()
+            .map(|n| (n.to_string(), ast::ty(scalar.name())))
+            .collect(),
+        ret: rust_type(e.ret, scalar),
+    };
+    let mut attrs = vec![ast::attr_list("inline", quote! { never })];
+    attrs.extend(negated_comparison_allow(plan.negated_comparison()));
+    if names.len() > 7 {
+        attrs.push(ast::attr_list(
+            "allow",
+            quote! { clippy::too_many_arguments },
+        ));
+    }
+    let inner = ast::item_fn(attrs, sig, ast::block(stmts, value).stmts);
+    let mut stmts = vec![syn::Stmt::Item(inner)];
+    stmts.extend(render::scalar::unpack(plan, scalar));
+    let call = ast::call(
+        ast::var("components"),
+        names.iter().map(|n| ast::var(n)).collect(),
+    );
+    Some((stmts, call))
 }
 
 /// `pub fn name(params..) -> ret` for the parameters of entry `e`.

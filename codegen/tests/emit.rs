@@ -92,12 +92,28 @@ fn public_functions(src: &str) -> Vec<String> {
 }
 
 /// The text of the top-level `pub fn function` of a generated file, through its closing brace.
-fn function_body<'a>(src: &'a str, function: &str) -> &'a str {
+fn function_body(src: &str, function: &str) -> String {
     let start = src
         .find(&format!("\npub fn {function}("))
         .unwrap_or_else(|| panic!("{function} is not in:\n{src}"));
     let body = &src[start..];
-    &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)]
+    let body = &body[..body.find("\n}\n").map_or(body.len(), |e| e + 3)];
+    // An f64 function that passes its components to a local function of them: that function,
+    // dedented and under the function's name, is the code.
+    match body.find("\n    fn components(") {
+        Some(inner) => {
+            let inner =
+                &body[inner..].replacen("fn components(", &format!("pub fn {function}("), 1);
+            let inner = &inner[..inner.find("\n    }\n").map_or(inner.len(), |e| e + 7)];
+            inner
+                .lines()
+                .map(|l| l.strip_prefix("    ").unwrap_or(l))
+                .collect::<Vec<_>>()
+                .join("\n")
+                + "\n"
+        }
+        None => body.to_string(),
+    }
 }
 
 /// Writes the project's spec with `probes` appended to `dir/file` and returns its path, for

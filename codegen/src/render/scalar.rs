@@ -25,6 +25,46 @@ pub fn result(plan: &Plan, ty: Type, scalar: Scalar) -> (Vec<syn::Stmt>, Expr) {
     (r.unpack(plan, true).into_iter().chain(s).collect(), v)
 }
 
+/// The unpacking of the parameters (`let [q_s, q_x, ..] = q;`), as [`result`] begins.
+pub fn unpack(plan: &Plan, scalar: Scalar) -> Vec<syn::Stmt> {
+    Renderer { scalar }.unpack(plan, true)
+}
+
+/// [`result`] without the unpacking of parameters: the body of a function that takes the
+/// components the plan reads ([`components`]) as parameters of their own.
+pub fn result_of_components(plan: &Plan, ty: Type, scalar: Scalar) -> (Vec<syn::Stmt>, Expr) {
+    Renderer { scalar }.tail(&plan.body, Shape::Result(ty))
+}
+
+/// The names of the components the plan reads of each parameter it unpacks, and of the scalar
+/// parameters `params` it reads, in parameter order, each of type `scalar`.
+pub fn components(plan: &Plan, params: &[quatspec_core::model::Param]) -> Vec<Name> {
+    let mut out = Vec::new();
+    for p in params {
+        let unpacked = plan.unpack.iter().find_map(|u| match u {
+            Unpack::Components { param, names, .. } if **param == *p.name => Some(names),
+            _ => None,
+        });
+        match unpacked {
+            Some(names) => out.extend(names.iter().flatten().cloned()),
+            None if p.ty == Type::Scalar && reads(plan, &p.name) => {
+                out.push(p.name.as_str().into())
+            }
+            None => {}
+        }
+    }
+    out
+}
+
+/// Whether the plan reads the name `name`, bound or as an input.
+fn reads(plan: &Plan, name: &str) -> bool {
+    let mut any = false;
+    plan.body.walk(&mut |e| {
+        any |= e.as_name().is_some_and(|n| &**n == name);
+    });
+    any
+}
+
 /// The statements and the value of a plan of one value (a condition), with a trailing binding
 /// folded, without the discards of parameters it does not read (the caller reads them).
 pub fn condition(plan: &Plan, scalar: Scalar) -> (Vec<syn::Stmt>, Expr) {
