@@ -26,8 +26,9 @@ const SPECIAL: [[f64; 4]; 10] = [
 ];
 
 macro_rules! batch_tests {
-    ($name:ident, $m:path, $t:ty) => {
+    ($(#[$attr:meta])* $name:ident, $m:path, $t:ty) => {
         #[test]
+        $(#[$attr])*
         fn $name() {
             use $m as g;
             let mut rng = Rng::new(0xBA7C4);
@@ -179,6 +180,51 @@ batch_tests!(
 batch_tests!(
     vs_f32_batches_are_the_scalar_functions,
     quatspec::vs::f32,
+    f32
+);
+
+/// vs::f32 with two batch functions one bit off: in a kernel's lane (`mul_slice`'s element 2)
+/// and in the tail (`normalize_slice`'s element 4 of 5), each where the test must see it.
+mod one_bit_off {
+    fn flip(x: &mut f32) {
+        *x = f32::from_bits(x.to_bits() ^ 1);
+    }
+
+    pub fn mul_slice(a: &[[f32; 4]], b: &[[f32; 4]], out: &mut [[f32; 4]]) {
+        quatspec::vs::f32::mul_slice(a, b, out);
+        if let Some(o) = out.get_mut(2) {
+            flip(&mut o[1]);
+        }
+    }
+
+    pub fn normalize_slice(q: &[[f32; 4]], out: &mut [[f32; 4]]) {
+        quatspec::vs::f32::normalize_slice(q, out);
+        if out.len() == 5 {
+            flip(&mut out[4][3]);
+        }
+    }
+}
+
+mod lane_off {
+    pub use super::one_bit_off::mul_slice;
+    pub use quatspec::vs::f32::*;
+}
+
+mod tail_off {
+    pub use super::one_bit_off::normalize_slice;
+    pub use quatspec::vs::f32::*;
+}
+
+batch_tests!(
+    #[should_panic(expected = "mul_slice 3 2")]
+    a_lane_one_bit_off_fails,
+    lane_off,
+    f32
+);
+batch_tests!(
+    #[should_panic(expected = "normalize_slice 5 4")]
+    a_tail_element_one_bit_off_fails,
+    tail_off,
     f32
 );
 
