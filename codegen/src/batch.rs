@@ -3,11 +3,13 @@
 //! is data (`BATCHES`); their element functions come from the spec.
 //!
 //! Where the element function's plan has a vector form ([`crate::render::wide`]), the batch
-//! function runs it on x86-64 over as many elements as a register holds (four `f32`, two
-//! `f64`), in a structure of arrays: one vector per component, loaded from L elements at once.
-//! The lanes that take an `unlikely` arm, and the elements of the tail, are computed by the
-//! element function itself. Elsewhere, and for the other functions, it is a loop over the
-//! element function.
+//! function runs it on x86-64 over as many elements as a register holds, in a structure of
+//! arrays: one vector per component, loaded from L elements at once. With `std` and a
+//! processor that has AVX, eight `f32` or four `f64` at a time; then four or two with SSE2. The
+//! lanes that take an `unlikely` arm, and the elements of the tail, are computed by the element
+//! function itself. Elsewhere, and for the other functions, it is a loop over the element
+//! function. AVX's operations round as SSE2's, and there is no fused multiply-add, so each
+//! result is the same on every path.
 
 use quote::{format_ident, quote};
 
@@ -17,7 +19,8 @@ use quatspec_core::model::{Entry, Param, Spec, Type};
 use crate::function::EntryGraphs;
 use crate::plan::{self, Plan, Unpack};
 use crate::render::{rust_type, wide::Kernel};
-use crate::{ast, render, Scalar};
+use crate::wide::Isa;
+use crate::{ast, render, MathBackend, Scalar};
 
 /// How a batch function takes a parameter of its element function.
 #[derive(Clone, Copy)]
@@ -98,6 +101,18 @@ const BATCHES: [Batch; 6] = [
     },
 ];
 
+/// The instruction sets of the kernels: AVX where the processor has it (asked at run time,
+/// with `std`), then SSE2 for what is left of whole SSE2 vectors.
+const ISAS: [Isa; 2] = [Isa::Avx, Isa::Sse2];
+
+/// What a batch function is written for: its scalar type, and where its module gets `std`
+/// (which asks the processor for AVX).
+#[derive(Clone, Copy)]
+struct Target {
+    scalar: Scalar,
+    backend: MathBackend,
+}
+
 /// The batch functions whose element function is in `generated`, in [`BATCHES`]' order, and
 /// the module `wide` if one of them runs a vector kernel. `graphs` holds the expansions of the
 /// layout's entries by index, as [`crate::module`] fills it.
@@ -105,6 +120,7 @@ pub(crate) fn items(
     spec: &Spec,
     layout: Layout,
     scalar: Scalar,
+    backend: MathBackend,
     generated: &[String],
     graphs: &mut [Option<EntryGraphs>],
 ) -> Vec<syn::Item> {
@@ -142,13 +158,25 @@ pub(crate) fn items(
         let once: Vec<u16> = (0..b.takes.len() as u16)
             .filter(|&k| matches!(b.takes[k as usize], Takes::Once))
             .collect();
-        let kernel = render::wide::kernel(&plan, scalar, &once);
-        wide |= kernel.is_some();
+        // One kernel per instruction set, or none.
+        let kernels: Option<Vec<(Isa, Kernel)>> = ISAS
+            .iter()
+            .map(|&isa| {
+                Some((
+                    isa,
+                    render::wide::kernel(&plan, scalar, &once, isa.module_name())?,
+                ))
+            })
+            .collect();
+        wide |= kernels.is_some();
         let local = via.map(|(_, note)| (note, local_fn(&plan, e, scalar)));
-        items.extend(item(e, scalar, b, kernel, &plan, local));
+        let target = Target { scalar, backend };
+        items.extend(item(e, target, b, kernels, &plan, local));
     }
     if wide {
-        items.insert(0, crate::wide::module(scalar));
+        for (k, isa) in ISAS.iter().enumerate() {
+            items.insert(k, crate::wide::module(scalar, *isa));
+        }
     }
     items
 }
@@ -176,12 +204,13 @@ fn local_fn(plan: &Plan, e: &Entry, scalar: Scalar) -> syn::Stmt {
 /// of `e`, which is not a function of the module.
 fn item(
     e: &Entry,
-    scalar: Scalar,
+    target: Target,
     b: &Batch,
-    kernel: Option<Kernel>,
+    kernel: Option<Vec<(Isa, Kernel)>>,
     plan: &Plan,
     local: Option<(&str, syn::Stmt)>,
 ) -> Option<syn::Item> {
+    let scalar = target.scalar;
     let name = format_ident!("{}", b.name);
     let element = format_ident!("{}", e.name);
     let out_ty = rust_type(e.ret, scalar);
@@ -238,14 +267,16 @@ fn item(
         .collect();
     let how = match (&kernel, &local) {
         (Some(_), None) => format!(
-            "on x86-64, {} elements at a time in one register per component, each result bit \
-             for bit `{}`'s (but for the sign of a NaN, which IEEE 754 leaves open)",
-            crate::wide::lanes(scalar),
+            "on x86-64, {} elements at a time in one register per component ({} with AVX), each \
+             result bit for bit `{}`'s (but for the sign of a NaN, which IEEE 754 leaves open)",
+            Isa::Sse2.lanes(scalar),
+            Isa::Avx.lanes(scalar),
             b.element
         ),
         (Some(_), Some(_)) => format!(
-            "on x86-64, {} elements at a time in one register per component",
-            crate::wide::lanes(scalar),
+            "on x86-64, {} elements at a time in one register per component ({} with AVX)",
+            Isa::Sse2.lanes(scalar),
+            Isa::Avx.lanes(scalar),
         ),
         (None, None) => format!(
             "a loop over `{}`, each result bit for bit its own",
@@ -278,7 +309,32 @@ fn item(
     }
     let doc_attrs = doc.iter().map(|l| ast::doc(l));
     let vector = match kernel {
-        Some(k) => chunks(&k, plan, &e.params, e.ret, b, &element, &args)?,
+        Some(ks) => {
+            let signature = quote! { (#(#params,)* out: &mut [#out_ty]) };
+            let names: Vec<_> = e
+                .params
+                .iter()
+                .map(|p| format_ident!("{}", p.name))
+                .collect();
+            let mut stages = Vec::new();
+            for (isa, k) in &ks {
+                let stage = chunks(k, *isa, plan, &e.params, e.ret, b, &element, &args)?;
+                stages.push(match isa {
+                    Isa::Sse2 => stage,
+                    Isa::Avx => avx_stage(stage, &signature, &names, target.backend),
+                });
+            }
+            quote! {
+                #[cfg(target_arch = "x86_64")]
+                let done = {
+                    let mut done = 0;
+                    #(#stages)*
+                    done
+                };
+                #[cfg(not(target_arch = "x86_64"))]
+                let done = 0;
+            }
+        }
         None => quote! { let done = 0; },
     };
     let local = local.map(|(_, f)| f);
@@ -297,14 +353,42 @@ fn item(
     Some(syn::parse2(tokens).unwrap_or_else(|e| panic!("quatspec-codegen: batch {}: {e}", b.name)))
 }
 
-/// The statements that run kernel `k` (of the element function's plan `plan`, of `params`,
-/// returning `ret`)
-/// over the whole chunks of `out` on x86-64 and bind `done` to the number of elements they
-/// computed (0 elsewhere): each chunk's components are loaded as vectors, the kernel's values
-/// stored, and the lanes that took an `unlikely` arm computed again by `element(args..)` (`i` the
-/// element's index).
+/// The AVX stage `stage` in a function of `signature` compiled for AVX, called with `names`
+/// (and `out`) where the processor has AVX: it returns the elements it computed.
+fn avx_stage(
+    stage: proc_macro2::TokenStream,
+    signature: &proc_macro2::TokenStream,
+    names: &[syn::Ident],
+    backend: MathBackend,
+) -> proc_macro2::TokenStream {
+    let cfg = match backend {
+        MathBackend::CrateFeatures => quote! { #[cfg(feature = "std")] },
+        MathBackend::Std => quote! {},
+    };
+    quote! {
+        #cfg
+        if std::is_x86_feature_detected!("avx") {
+            #[target_feature(enable = "avx")]
+            unsafe fn avx #signature -> usize {
+                let mut done = 0;
+                #stage
+                done
+            }
+            // SAFETY: the processor has AVX.
+            done = unsafe { avx(#(#names,)* out) };
+        }
+    }
+}
+
+/// The statements that run kernel `k` of instruction set `isa` (of the element function's plan
+/// `plan`, of `params`, returning `ret`) over the whole vectors of `out` from element `done`
+/// and advance `done` past them: each chunk's components are loaded as vectors, the kernel's
+/// values stored, and the lanes that took an `unlikely` arm computed again by `element(args..)`
+/// (`i` the element's index).
+#[allow(clippy::too_many_arguments)]
 fn chunks(
     k: &Kernel,
+    isa: Isa,
     plan: &Plan,
     params: &[Param],
     ret: Type,
@@ -312,14 +396,15 @@ fn chunks(
     element: &syn::Ident,
     args: &[proc_macro2::TokenStream],
 ) -> Option<proc_macro2::TokenStream> {
+    let wide = format_ident!("{}", isa.module_name());
     // The loads of parameters taken once, before the loop, and of the others, in it.
     let (mut fixed, mut loads) = (Vec::new(), Vec::new());
     for (param, takes) in params.iter().zip(b.takes) {
         let p = format_ident!("{}", param.name);
         if param.ty == Type::Scalar {
             match takes {
-                Takes::Each => loads.push(quote! { let #p = wide::get1(&#p[i..]); }),
-                Takes::Once => fixed.push(quote! { let #p = wide::W::splat(#p); }),
+                Takes::Each => loads.push(quote! { let #p = #wide::get1(&#p[i..]); }),
+                Takes::Once => fixed.push(quote! { let #p = #wide::W::splat(#p); }),
             }
             continue;
         }
@@ -341,22 +426,24 @@ fn chunks(
             .collect();
         match (takes, param.ty) {
             (Takes::Each, Type::Quat) => {
-                loads.push(quote! { let [#(#pats),*] = wide::get4(&#p[i..]); })
+                loads.push(quote! { let [#(#pats),*] = #wide::get4(&#p[i..]); })
             }
             (Takes::Each, Type::Vec3) => {
-                loads.push(quote! { let [#(#pats),*] = wide::get3(&#p[i..]); })
+                loads.push(quote! { let [#(#pats),*] = #wide::get3(&#p[i..]); })
             }
             (Takes::Once, Type::Quat | Type::Vec3) => {
-                fixed.push(quote! { let [#(#pats),*] = #p.map(wide::W::splat); })
+                // Each component on its own: a closure (`map`) would not be compiled for AVX.
+                let idx = 0..names.len();
+                fixed.push(quote! { let [#(#pats),*] = [#(#wide::W::splat(#p[#idx])),*]; })
             }
             _ => return None,
         }
     }
     let values = &k.values;
     let store = match ret {
-        Type::Quat => quote! { wide::put4(o, [#(#values),*]); },
-        Type::Vec3 => quote! { wide::put3(o, [#(#values),*]); },
-        Type::Mat3 => quote! { wide::put_mat3(o, [#(#values),*]); },
+        Type::Quat => quote! { #wide::put4(o, [#(#values),*]); },
+        Type::Vec3 => quote! { #wide::put3(o, [#(#values),*]); },
+        Type::Mat3 => quote! { #wide::put_mat3(o, [#(#values),*]); },
         _ => return None,
     };
     let (pre, stmts) = (&k.pre, &k.stmts);
@@ -377,21 +464,18 @@ fn chunks(
         }
     };
     Some(quote! {
-        #[cfg(target_arch = "x86_64")]
-        let done = {
-            let whole = out.len() - out.len() % wide::L;
+        {
+            let whole = done + (out.len() - done) / #wide::L * #wide::L;
             #(#fixed)*
             #(#pre)*
-            for (c, o) in out[..whole].chunks_exact_mut(wide::L).enumerate() {
-                let i = c * wide::L;
+            for (c, o) in out[done..whole].chunks_exact_mut(#wide::L).enumerate() {
+                let i = done + c * #wide::L;
                 #(#loads)*
                 #(#stmts)*
                 #store
                 #fixup
             }
-            whole
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let done = 0;
+            done = whole;
+        }
     })
 }

@@ -54,7 +54,7 @@ pub(crate) fn tree(
             .iter()
             .map(|(n, _): &(String, OpCount)| n.clone())
             .collect();
-        items.extend(batch::items(spec, layout, scalar, &names, graphs));
+        items.extend(batch::items(spec, layout, scalar, backend, &names, graphs));
     }
     let mut file_items: Vec<syn::Item> =
         math::module(&funcs, scalar, backend).into_iter().collect();

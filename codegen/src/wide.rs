@@ -12,52 +12,112 @@ use quote::{format_ident, quote};
 
 use crate::Scalar;
 
-/// The lanes of one vector of `scalar`.
-pub(crate) fn lanes(scalar: Scalar) -> usize {
-    match scalar {
-        Scalar::F32 => 4,
-        Scalar::F64 => 2,
+/// The x86-64 vector instructions a kernel runs on: SSE2, part of the x86-64 baseline, or AVX,
+/// twice as wide, where the processor has it (the batch functions ask at run time).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Isa {
+    Sse2,
+    Avx,
+}
+
+impl Isa {
+    /// The module of generated code with the vector type of this instruction set.
+    pub(crate) fn module_name(self) -> &'static str {
+        match self {
+            Isa::Sse2 => "wide",
+            Isa::Avx => "wide_avx",
+        }
+    }
+
+    /// The lanes of one vector of `scalar`.
+    pub(crate) fn lanes(self, scalar: Scalar) -> usize {
+        let sse2 = match scalar {
+            Scalar::F32 => 4,
+            Scalar::F64 => 2,
+        };
+        match self {
+            Isa::Sse2 => sse2,
+            Isa::Avx => 2 * sse2,
+        }
     }
 }
 
-/// The module `wide` for `scalar`, compiled on x86-64 only (SSE2 is part of its baseline).
-pub(crate) fn module(scalar: Scalar) -> syn::Item {
+/// The module of `isa`'s vector type for `scalar`, compiled on x86-64 only.
+pub(crate) fn module(scalar: Scalar, isa: Isa) -> syn::Item {
     let t = format_ident!("{}", scalar.name());
-    let l = lanes(scalar);
-    let (v, s) = match scalar {
-        Scalar::F32 => (format_ident!("__m128"), "ps"),
-        Scalar::F64 => (format_ident!("__m128d"), "pd"),
+    let l = isa.lanes(scalar);
+    let (v, s) = match (scalar, isa) {
+        (Scalar::F32, Isa::Sse2) => (format_ident!("__m128"), "ps"),
+        (Scalar::F64, Isa::Sse2) => (format_ident!("__m128d"), "pd"),
+        (Scalar::F32, Isa::Avx) => (format_ident!("__m256"), "ps"),
+        (Scalar::F64, Isa::Avx) => (format_ident!("__m256d"), "pd"),
     };
-    let mm = |op: &str| format_ident!("_mm_{op}_{s}");
+    let prefix = match isa {
+        Isa::Sse2 => "_mm",
+        Isa::Avx => "_mm256",
+    };
+    let mm = |op: &str| format_ident!("{prefix}_{op}_{s}");
     let (set1, loadu, storeu) = (mm("set1"), mm("loadu"), mm("storeu"));
     let (add, sub, mul, div, sqrt) = (mm("add"), mm("sub"), mm("mul"), mm("div"), mm("sqrt"));
     let (xor, andnot, movemask) = (mm("xor"), mm("andnot"), mm("movemask"));
+    // SSE2's cmplt_ps(a, b) is AVX's cmp_ps::<_CMP_LT_OS>(a, b), and so on: ordered but for
+    // `ne` (and `unord`), which holds where either is NaN.
+    let cmp = |c: &str, a: proc_macro2::TokenStream, b: proc_macro2::TokenStream| match isa {
+        Isa::Sse2 => {
+            let f = mm(&format!("cmp{c}"));
+            quote! { #f(#a, #b) }
+        }
+        Isa::Avx => {
+            let f = mm("cmp");
+            let pred = format_ident!(
+                "{}",
+                match c {
+                    "lt" => "_CMP_LT_OS",
+                    "le" => "_CMP_LE_OS",
+                    "gt" => "_CMP_GT_OS",
+                    "ge" => "_CMP_GE_OS",
+                    "eq" => "_CMP_EQ_OQ",
+                    "neq" => "_CMP_NEQ_UQ",
+                    _ => "_CMP_UNORD_Q",
+                }
+            );
+            quote! { #f::<#pred>(#a, #b) }
+        }
+    };
     let cmps: Vec<_> = ["lt", "le", "gt", "ge", "eq", "ne"]
         .iter()
         .map(|c| {
             let name = format_ident!("{c}");
-            let f = mm(&format!("cmp{}", if *c == "ne" { "neq" } else { c }));
+            let f = cmp(if *c == "ne" { "neq" } else { c }, quote!(a.0), quote!(b.0));
             quote! {
                 /// The lanes where `a` and `b` compare so (none for a NaN, but `ne`).
                 #[inline(always)]
                 pub fn #name(a: W, b: W) -> u32 {
-                    unsafe { #movemask(#f(a.0, b.0)) as u32 }
+                    unsafe { #movemask(#f) as u32 }
                 }
             }
         })
         .collect();
-    let (unord, cmplt) = (mm("cmpunord"), mm("cmplt"));
-    let transposes = transposes(scalar);
+    let unord = cmp("unord", quote!(x.0), quote!(x.0));
+    let lt_inf = cmp("lt", quote!(magnitude), quote!(#set1(#t::INFINITY)));
+    let transposes = match isa {
+        Isa::Sse2 => transposes(scalar),
+        Isa::Avx => transposes_avx(scalar),
+    };
     let full = (1u32 << l) - 1;
+    let (register, name) = match isa {
+        Isa::Sse2 => ("one SSE2 register", format_ident!("wide")),
+        Isa::Avx => ("one AVX register", format_ident!("wide_avx")),
+    };
     let doc = format!(
-        " {l} lanes of `{t}` in one SSE2 register for the batch functions' kernels: each \
-         operation IEEE 754's on every lane, as the scalar code's (`codegen/src/wide.rs`)."
+        " {l} lanes of `{t}` in {register} for the batch functions' kernels: each operation \
+         IEEE 754's on every lane, as the scalar code's (`codegen/src/wide.rs`)."
     );
     let tokens = quote! {
         #[doc = #doc]
         #[cfg(target_arch = "x86_64")]
         #[allow(unused_unsafe, dead_code)]
-        mod wide {
+        mod #name {
             use core::arch::x86_64::*;
 
             /// The lanes of a vector: the elements a kernel takes at once.
@@ -143,14 +203,14 @@ pub(crate) fn module(scalar: Scalar) -> syn::Item {
             /// The lanes holding a NaN.
             #[inline(always)]
             pub fn is_nan(x: W) -> u32 {
-                unsafe { #movemask(#unord(x.0, x.0)) as u32 }
+                unsafe { #movemask(#unord) as u32 }
             }
             /// The lanes holding a finite value.
             #[inline(always)]
             pub fn is_finite(x: W) -> u32 {
                 unsafe {
                     let magnitude = #andnot(#set1(-0.0), x.0);
-                    #movemask(#cmplt(magnitude, #set1(#t::INFINITY))) as u32
+                    #movemask(#lt_inf) as u32
                 }
             }
 
@@ -321,6 +381,170 @@ fn transposes(scalar: Scalar) -> proc_macro2::TokenStream {
                     _mm_storeu_pd(p, _mm_unpacklo_pd(x, y));
                     _mm_storeu_pd(p.add(2), _mm_shuffle_pd::<0b10>(z, x));
                     _mm_storeu_pd(p.add(4), _mm_unpackhi_pd(y, z));
+                }
+            }
+        },
+    }
+}
+
+/// [`transposes`] for AVX: two SSE2 transposes side by side, elements 0-3 in the low 128 bits and
+/// 4-7 in the high 128 bits of each vector (`f32`, whose shuffles act on each half alike), and
+/// a 4×4 transpose of `f64` across the halves.
+fn transposes_avx(scalar: Scalar) -> proc_macro2::TokenStream {
+    match scalar {
+        Scalar::F32 => quote! {
+            /// The components of the L quaternions of `c`, one vector each.
+            #[inline(always)]
+            pub fn get4(c: &[[f32; 4]]) -> [W; 4] {
+                let c = &c[..L];
+                unsafe {
+                    // No closures here: one would not be compiled for AVX, nor inline its loads.
+                    let r = [
+                        _mm256_loadu2_m128(c[4].as_ptr(), c[0].as_ptr()),
+                        _mm256_loadu2_m128(c[5].as_ptr(), c[1].as_ptr()),
+                        _mm256_loadu2_m128(c[6].as_ptr(), c[2].as_ptr()),
+                        _mm256_loadu2_m128(c[7].as_ptr(), c[3].as_ptr()),
+                    ];
+                    let t0 = _mm256_unpacklo_ps(r[0], r[1]);
+                    let t1 = _mm256_unpacklo_ps(r[2], r[3]);
+                    let t2 = _mm256_unpackhi_ps(r[0], r[1]);
+                    let t3 = _mm256_unpackhi_ps(r[2], r[3]);
+                    [
+                        W(_mm256_shuffle_ps::<0b01_00_01_00>(t0, t1)),
+                        W(_mm256_shuffle_ps::<0b11_10_11_10>(t0, t1)),
+                        W(_mm256_shuffle_ps::<0b01_00_01_00>(t2, t3)),
+                        W(_mm256_shuffle_ps::<0b11_10_11_10>(t2, t3)),
+                    ]
+                }
+            }
+            /// The L quaternions of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put4(c: &mut [[f32; 4]], v: [W; 4]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let t0 = _mm256_unpacklo_ps(v[0].0, v[1].0);
+                    let t1 = _mm256_unpacklo_ps(v[2].0, v[3].0);
+                    let t2 = _mm256_unpackhi_ps(v[0].0, v[1].0);
+                    let t3 = _mm256_unpackhi_ps(v[2].0, v[3].0);
+                    let r = [
+                        _mm256_shuffle_ps::<0b01_00_01_00>(t0, t1),
+                        _mm256_shuffle_ps::<0b11_10_11_10>(t0, t1),
+                        _mm256_shuffle_ps::<0b01_00_01_00>(t2, t3),
+                        _mm256_shuffle_ps::<0b11_10_11_10>(t2, t3),
+                    ];
+                    let p = c.as_mut_ptr() as *mut f32;
+                    for (k, r) in r.into_iter().enumerate() {
+                        _mm256_storeu2_m128(p.add(4 * (k + 4)), p.add(4 * k), r);
+                    }
+                }
+            }
+            /// The components of the L 3-vectors of `c`, one vector each.
+            #[inline(always)]
+            pub fn get3(c: &[[f32; 3]]) -> [W; 3] {
+                let c = &c[..L];
+                unsafe {
+                    let p = c.as_ptr() as *const f32;
+                    let r0 = _mm256_loadu2_m128(p.add(12), p);
+                    let r1 = _mm256_loadu2_m128(p.add(16), p.add(4));
+                    let r2 = _mm256_loadu2_m128(p.add(20), p.add(8));
+                    let x = _mm256_shuffle_ps::<0b10_00_11_00>(r0, _mm256_shuffle_ps::<0b00_01_00_10>(r1, r2));
+                    let y = _mm256_shuffle_ps::<0b10_00_10_00>(
+                        _mm256_shuffle_ps::<0b00_00_00_01>(r0, r1),
+                        _mm256_shuffle_ps::<0b00_10_00_11>(r1, r2),
+                    );
+                    let z = _mm256_shuffle_ps::<0b10_00_10_00>(
+                        _mm256_shuffle_ps::<0b00_01_00_10>(r0, r1),
+                        _mm256_shuffle_ps::<0b00_11_00_00>(r2, r2),
+                    );
+                    [W(x), W(y), W(z)]
+                }
+            }
+            /// The L 3-vectors of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put3(c: &mut [[f32; 3]], v: [W; 3]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let (x, y, z) = (v[0].0, v[1].0, v[2].0);
+                    let p = c.as_mut_ptr() as *mut f32;
+                    let r0 = _mm256_shuffle_ps::<0b10_00_10_00>(
+                        _mm256_shuffle_ps::<0b01_00_01_00>(x, y),
+                        _mm256_shuffle_ps::<0b10_01_01_00>(z, x),
+                    );
+                    let r1 = _mm256_shuffle_ps::<0b10_00_10_00>(
+                        _mm256_shuffle_ps::<0b10_01_10_01>(y, z),
+                        _mm256_shuffle_ps::<0b11_10_11_10>(x, y),
+                    );
+                    let r2 = _mm256_shuffle_ps::<0b10_00_10_00>(
+                        _mm256_shuffle_ps::<0b11_11_11_10>(z, x),
+                        _mm256_shuffle_ps::<0b11_11_11_11>(y, z),
+                    );
+                    _mm256_storeu2_m128(p.add(12), p, r0);
+                    _mm256_storeu2_m128(p.add(16), p.add(4), r1);
+                    _mm256_storeu2_m128(p.add(20), p.add(8), r2);
+                }
+            }
+        },
+        Scalar::F64 => quote! {
+            /// The components of the L quaternions of `c`, one vector each.
+            #[inline(always)]
+            pub fn get4(c: &[[f64; 4]]) -> [W; 4] {
+                let c = &c[..L];
+                unsafe {
+                    let r = [
+                        _mm256_loadu_pd(c[0].as_ptr()),
+                        _mm256_loadu_pd(c[1].as_ptr()),
+                        _mm256_loadu_pd(c[2].as_ptr()),
+                        _mm256_loadu_pd(c[3].as_ptr()),
+                    ];
+                    let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+                    let t1 = _mm256_unpacklo_pd(r[2], r[3]);
+                    let t2 = _mm256_unpackhi_pd(r[0], r[1]);
+                    let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+                    [
+                        W(_mm256_permute2f128_pd::<0x20>(t0, t1)),
+                        W(_mm256_permute2f128_pd::<0x20>(t2, t3)),
+                        W(_mm256_permute2f128_pd::<0x31>(t0, t1)),
+                        W(_mm256_permute2f128_pd::<0x31>(t2, t3)),
+                    ]
+                }
+            }
+            /// The L quaternions of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put4(c: &mut [[f64; 4]], v: [W; 4]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let t0 = _mm256_permute2f128_pd::<0x20>(v[0].0, v[2].0);
+                    let t1 = _mm256_permute2f128_pd::<0x31>(v[0].0, v[2].0);
+                    let t2 = _mm256_permute2f128_pd::<0x20>(v[1].0, v[3].0);
+                    let t3 = _mm256_permute2f128_pd::<0x31>(v[1].0, v[3].0);
+                    _mm256_storeu_pd(c[0].as_mut_ptr(), _mm256_unpacklo_pd(t0, t2));
+                    _mm256_storeu_pd(c[1].as_mut_ptr(), _mm256_unpackhi_pd(t0, t2));
+                    _mm256_storeu_pd(c[2].as_mut_ptr(), _mm256_unpacklo_pd(t1, t3));
+                    _mm256_storeu_pd(c[3].as_mut_ptr(), _mm256_unpackhi_pd(t1, t3));
+                }
+            }
+            /// The components of the L 3-vectors of `c`, one vector each.
+            #[inline(always)]
+            pub fn get3(c: &[[f64; 3]]) -> [W; 3] {
+                let c = &c[..L];
+                unsafe {
+                    [
+                        W(_mm256_setr_pd(c[0][0], c[1][0], c[2][0], c[3][0])),
+                        W(_mm256_setr_pd(c[0][1], c[1][1], c[2][1], c[3][1])),
+                        W(_mm256_setr_pd(c[0][2], c[1][2], c[2][2], c[3][2])),
+                    ]
+                }
+            }
+            /// The L 3-vectors of `c` from the vectors of their components.
+            #[inline(always)]
+            pub fn put3(c: &mut [[f64; 3]], v: [W; 3]) {
+                let c = &mut c[..L];
+                for (j, w) in v.iter().enumerate() {
+                    let mut lanes = [0.0; L];
+                    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), w.0) };
+                    for (e, x) in c.iter_mut().zip(lanes) {
+                        e[j] = x;
+                    }
                 }
             }
         },

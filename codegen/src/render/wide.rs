@@ -36,10 +36,11 @@ pub struct Kernel {
 }
 
 /// The kernel of `plan`, if it has one (see the file's head), where the parameters of indices
-/// `once` are the same for every element.
-pub fn kernel(plan: &Plan, scalar: Scalar, once: &[u16]) -> Option<Kernel> {
+/// `once` are the same for every element, over the vector type `W` of module `module`.
+pub fn kernel(plan: &Plan, scalar: Scalar, once: &[u16], module: &'static str) -> Option<Kernel> {
     let mut r = Renderer {
         scalar,
+        module,
         cold: Vec::new(),
     };
     // The top-level bindings that read only `once` parameters and such bindings.
@@ -82,6 +83,7 @@ pub fn kernel(plan: &Plan, scalar: Scalar, once: &[u16]) -> Option<Kernel> {
 
 struct Renderer {
     scalar: Scalar,
+    module: &'static str,
     cold: Vec<Name>,
 }
 
@@ -121,7 +123,7 @@ impl Renderer {
             .iter()
             .map(|a| self.expr(a).map(|(e, _)| e))
             .collect::<Option<_>>()?;
-        Some((ast::call(ast::path(&["wide", name]), xs), ATOM))
+        Some((ast::call(ast::path(&[self.module, name]), xs), ATOM))
     }
 
     /// The vector (or, for a condition, the lane mask) of `e` and its precedence.
@@ -130,7 +132,10 @@ impl Renderer {
             PExpr::Var(n) | PExpr::Input { name: n, .. } => (ast::var(n), ATOM),
             PExpr::Lit { .. } | PExpr::TypeConst(_) => {
                 let x = super::scalar::constant(e, self.scalar);
-                (ast::call(ast::path(&["wide", "W", "splat"]), vec![x]), ATOM)
+                (
+                    ast::call(ast::path(&[self.module, "W", "splat"]), vec![x]),
+                    ATOM,
+                )
             }
             PExpr::Bool(_) => return None,
             PExpr::Neg(x) => (
@@ -184,7 +189,7 @@ impl Renderer {
             PExpr::IsNan { x, negated, .. } => {
                 let (nan, p) = self.call("is_nan", &[x])?;
                 if *negated {
-                    (ast::call(ast::path(&["wide", "not"]), vec![nan]), ATOM)
+                    (ast::call(ast::path(&[self.module, "not"]), vec![nan]), ATOM)
                 } else {
                     (nan, p)
                 }
