@@ -1,6 +1,7 @@
-//! The `wide` module of generated code: a vector of lanes of the scalar type (four `f32` or two
-//! `f64` in one SSE2 register) with the operations the batch kernels use, and the loads and
-//! stores between a slice of elements and one vector per component (a structure of arrays).
+//! The `wide` and `wide_avx` modules of generated code: a vector of lanes of the scalar type
+//! (in one SSE2 register four `f32` or two `f64`, in one AVX register eight or four) with the
+//! operations the batch kernels use, and the loads and stores between a slice of elements and
+//! one vector per component (a structure of arrays).
 //!
 //! Every operation is IEEE 754's on each lane, as the scalar code's is: `+ - * /` and the square
 //! root are correctly rounded in both, a negation flips the sign bit and `abs` clears it, so a

@@ -1,4 +1,4 @@
-//! Rust code of a plan over lanes (the `W` of the generated module `wide`,
+//! Rust code of a plan over lanes (the `W` of the generated modules `wide` and `wide_avx`,
 //! `codegen/src/wide.rs`): the body of a batch kernel, which computes several elements at once
 //! with the scalar code's operations in the scalar code's order, so that each lane's result is
 //! the scalar function's bit for bit.
