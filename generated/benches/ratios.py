@@ -17,14 +17,16 @@ target/interleaved and target/interleaved-shifted, from the second binary `ops_s
 each contender's time is its fastest over them: a contender's time is steady within a process
 but can differ between processes and binaries, and the host's noise only ever adds time. A
 last table then gives, for each contender of ours, the spread of its time over the
-directories (slowest / fastest), and marks those above 1.15.
+directories (slowest / fastest), and marks those above 1.15 (every group's with
+`--placement`; otherwise the largest of ours and of the peers, and those above the mark).
 """
 import json
 import pathlib
 import re
 import sys
 
-roots = [pathlib.Path(a) for a in sys.argv[1:]] or [pathlib.Path("target/criterion")]
+FULL_PLACEMENT = "--placement" in sys.argv[1:]
+roots = [pathlib.Path(a) for a in sys.argv[1:] if a != "--placement"] or [pathlib.Path("target/criterion")]
 for r in roots:
     if not r.is_dir():
         print(f"ratios.py: no directory {r}", file=sys.stderr)
@@ -165,27 +167,40 @@ call_table("Plain loops over slices of 1024 (`loop/<op>`). Ratio = ours / the fa
            "Quat (SIMD) and nalgebra UnitQuaternion<f32>.",
            OPS + NEW_OPS, prefix="loop/")
 
-print("Batch functions over 1024 elements (`batch/<function>`): ours, and ours / each peer's "
-      "plain loop of the same precision (the peer's ns/element in brackets). For rotate_many "
-      "the matrix loops build the rotation matrix once and multiply every point by it.")
+print("Batch functions over 1024 elements (`batch/<function>`). Ratio = ours / the fastest "
+      "peer's plain loop of the same precision over the same elements (glam's or nalgebra's; for "
+      "rotate_many also the loops that build the rotation matrix once and multiply every point "
+      "by it).")
 print()
-print("| function | module | ns/element | / glam loop | / nalgebra loop | / glam matrix loop "
-      "| / nalgebra matrix loop |")
+print("| function | sv f64 | vs f64 | fastest f64 loop | sv f32 | vs f32 | fastest f32 loop |")
 print("|---|---|---|---|---|---|---|")
 for fn in BATCH:
     g = "batch/" + fn
-    for m in OURS:
-        bits = m.split("_")[1]
-        ours = ns(g, m)
-        cells = []
-        for peer in ["glam", "nalgebra", "glam_mat", "nalgebra_mat"]:
-            if peer.endswith("_mat") and fn != "rotate_many":
-                cells.append("")
-                continue
-            p = ns(g, f"{peer}_{bits}")
-            cells.append(f"{ratio(ours, p)} ({p / N:.2f} ns)" if p else "n/a")
-        own = f"{ours / N:.2f}" if ours else "n/a"
-        print(f"| {fn} | {m.replace('_', ' ')} | {own} | " + " | ".join(cells) + " |")
+    kinds = ["glam", "nalgebra"] + (["glam_mat", "nalgebra_mat"] if fn == "rotate_many" else [])
+    cells = []
+    for bits in ["f64", "f32"]:
+        peers = {k: ns(g, f"{k}_{bits}") for k in kinds}
+        peers = {k: t for k, t in peers.items() if t}
+        best = min(peers.items(), key=lambda kv: kv[1]) if peers else None
+        b = best[1] if best else None
+        for m in [f"sv_{bits}", f"vs_{bits}"]:
+            cells.append(ratio(ns(g, m), b))
+        cells.append(f"{best[0].replace('_mat', ' matrix')} ({best[1] / N:.2f} ns/element)"
+                     if best else "none")
+    print(f"| {fn} | " + " | ".join(cells) + " |")
+print()
+print("The f32 bars: mul_slice and rotate_slice at most 0.5 of glam's plain loop, rotate_many at "
+      "most 0.7 of glam's matrix loop.")
+print()
+print("| function | sv f32 | vs f32 | glam | bar |")
+print("|---|---|---|---|---|")
+for fn, peer, bar in [("mul_slice", "glam_f32", 0.5), ("rotate_slice", "glam_f32", 0.5),
+                      ("rotate_many", "glam_mat_f32", 0.7)]:
+    g = "batch/" + fn
+    p = ns(g, peer)
+    name = "matrix loop" if "mat" in peer else "loop"
+    glam = f"{name} ({p / N:.2f} ns/element)" if p else "none"
+    print(f"| {fn} | {ratio(ns(g, 'sv_f32'), p)} | {ratio(ns(g, 'vs_f32'), p)} | {glam} | {bar} |")
 print()
 
 print("| 1,000,000-element loop | vs f32 / glam f32 |")
@@ -199,13 +214,15 @@ for op in ["mul", "rotate", "normalize"]:
 if len(roots) > 1:
     print()
     print(f"Placement: each contender's spread over the {len(roots)} directories (slowest / "
-          f"fastest time); ! marks a spread above {SPREAD_LIMIT:.2f}. The last column is the "
-          "largest spread of the group's peers: where they moved as much, the host's load more "
-          "likely moved the group than the placement did.")
+          f"fastest time); ! marks a spread above {SPREAD_LIMIT:.2f}. Where the peers moved as "
+          "much, the host's load more likely moved the group than the placement did. "
+          "`--placement` prints the spread of every group, with its peers' largest.")
     print()
-    print("| group | sv f64 | vs f64 | sv f32 | vs f32 | peers (largest) |")
-    print("|---|---|---|---|---|---|")
+    if FULL_PLACEMENT:
+        print("| group | sv f64 | vs f64 | sv f32 | vs f32 | peers (largest) |")
+        print("|---|---|---|---|---|---|")
     flagged = []
+    largest = {"ours": (0.0, ""), "peers": (0.0, "")}
 
     def spread(group, contender):
         times = per_root(group, contender)
@@ -229,9 +246,19 @@ if len(roots) > 1:
             cells.append(f"{s[0]:.2f}" + (" !" if s[0] > SPREAD_LIMIT else ""))
             if s[0] > SPREAD_LIMIT:
                 flagged.append((g, m, s[1]))
-        peers = [s[0] for s in (spread(g, p) for p in PEERS) if s]
-        top = f"{max(peers):.2f}" if peers else "n/a"
-        print(f"| {g} | " + " | ".join(cells) + f" | {top} |")
+            largest["ours"] = max(largest["ours"], (s[0], f"{g} {m}"))
+        peers = [(s[0], p) for p, s in ((p, spread(g, p)) for p in PEERS) if s]
+        for sp, p in peers:
+            largest["peers"] = max(largest["peers"], (sp, f"{g} {p}"))
+        top = f"{max(peers)[0]:.2f}" if peers else "n/a"
+        if FULL_PLACEMENT:
+            print(f"| {g} | " + " | ".join(cells) + f" | {top} |")
+    if FULL_PLACEMENT:
+        print()
+    for who in ["ours", "peers"]:
+        sp, where = largest[who]
+        if where:
+            print(f"Largest spread of {who}: {sp:.2f} ({where}).")
     print()
     if missing:
         print("Not measured in two directories: " + ", ".join(missing) + ".")
