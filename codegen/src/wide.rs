@@ -247,86 +247,7 @@ fn transposes(scalar: Scalar) -> proc_macro2::TokenStream {
     match scalar {
         // Four rows [a b c d] transposed with two rounds of unpacking; twelve floats
         // [x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3] with two shuffles per component.
-        Scalar::F32 => quote! {
-            /// The components of the L quaternions of `c`, one vector each.
-            #[inline(always)]
-            pub fn get4(c: &[[f32; 4]]) -> [W; 4] {
-                let c = &c[..L];
-                unsafe {
-                    let r = [0, 1, 2, 3].map(|k| _mm_loadu_ps(c[k].as_ptr()));
-                    let t0 = _mm_unpacklo_ps(r[0], r[1]);
-                    let t1 = _mm_unpacklo_ps(r[2], r[3]);
-                    let t2 = _mm_unpackhi_ps(r[0], r[1]);
-                    let t3 = _mm_unpackhi_ps(r[2], r[3]);
-                    [
-                        W(_mm_movelh_ps(t0, t1)),
-                        W(_mm_movehl_ps(t1, t0)),
-                        W(_mm_movelh_ps(t2, t3)),
-                        W(_mm_movehl_ps(t3, t2)),
-                    ]
-                }
-            }
-            /// The components of the L 3-vectors of `c`, one vector each.
-            #[inline(always)]
-            pub fn get3(c: &[[f32; 3]]) -> [W; 3] {
-                let c = &c[..L];
-                unsafe {
-                    let p = c.as_ptr() as *const f32;
-                    let (r0, r1, r2) = (_mm_loadu_ps(p), _mm_loadu_ps(p.add(4)), _mm_loadu_ps(p.add(8)));
-                    let x = _mm_shuffle_ps::<0b10_00_11_00>(r0, _mm_shuffle_ps::<0b00_01_00_10>(r1, r2));
-                    let y = _mm_shuffle_ps::<0b10_00_10_00>(
-                        _mm_shuffle_ps::<0b00_00_00_01>(r0, r1),
-                        _mm_shuffle_ps::<0b00_10_00_11>(r1, r2),
-                    );
-                    let z = _mm_shuffle_ps::<0b10_00_10_00>(
-                        _mm_shuffle_ps::<0b00_01_00_10>(r0, r1),
-                        _mm_shuffle_ps::<0b00_11_00_00>(r2, r2),
-                    );
-                    [W(x), W(y), W(z)]
-                }
-            }
-            /// The L quaternions of `c` from the vectors of their components.
-            #[inline(always)]
-            pub fn put4(c: &mut [[f32; 4]], v: [W; 4]) {
-                let c = &mut c[..L];
-                unsafe {
-                    let t0 = _mm_unpacklo_ps(v[0].0, v[1].0);
-                    let t1 = _mm_unpacklo_ps(v[2].0, v[3].0);
-                    let t2 = _mm_unpackhi_ps(v[0].0, v[1].0);
-                    let t3 = _mm_unpackhi_ps(v[2].0, v[3].0);
-                    _mm_storeu_ps(c[0].as_mut_ptr(), _mm_movelh_ps(t0, t1));
-                    _mm_storeu_ps(c[1].as_mut_ptr(), _mm_movehl_ps(t1, t0));
-                    _mm_storeu_ps(c[2].as_mut_ptr(), _mm_movelh_ps(t2, t3));
-                    _mm_storeu_ps(c[3].as_mut_ptr(), _mm_movehl_ps(t3, t2));
-                }
-            }
-            /// The L 3-vectors of `c` from the vectors of their components.
-            #[inline(always)]
-            pub fn put3(c: &mut [[f32; 3]], v: [W; 3]) {
-                let c = &mut c[..L];
-                unsafe {
-                    let (x, y, z) = (v[0].0, v[1].0, v[2].0);
-                    let p = c.as_mut_ptr() as *mut f32;
-                    // [x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3]
-                    let r0 = _mm_shuffle_ps::<0b10_00_10_00>(
-                        _mm_shuffle_ps::<0b01_00_01_00>(x, y),
-                        _mm_shuffle_ps::<0b10_01_01_00>(z, x),
-                    );
-                    let r1 = _mm_shuffle_ps::<0b10_00_10_00>(
-                        _mm_shuffle_ps::<0b10_01_10_01>(y, z),
-                        _mm_shuffle_ps::<0b11_10_11_10>(x, y),
-                    );
-                    let r2 = _mm_shuffle_ps::<0b10_00_10_00>(
-                        _mm_shuffle_ps::<0b11_11_11_10>(z, x),
-                        _mm_shuffle_ps::<0b11_11_11_11>(y, z),
-                    );
-                    _mm_storeu_ps(p, r0);
-                    _mm_storeu_ps(p.add(4), r1);
-                    _mm_storeu_ps(p.add(8), r2);
-                }
-            }
-        },
-        // Two rows: their halves interleaved.
+        Scalar::F32 => transposes_f32(Isa::Sse2),
         Scalar::F64 => quote! {
             /// The components of the L quaternions of `c`, one vector each.
             #[inline(always)]
@@ -393,98 +314,7 @@ fn transposes(scalar: Scalar) -> proc_macro2::TokenStream {
 /// a 4×4 transpose of `f64` across the halves.
 fn transposes_avx(scalar: Scalar) -> proc_macro2::TokenStream {
     match scalar {
-        Scalar::F32 => quote! {
-            /// The components of the L quaternions of `c`, one vector each.
-            #[inline(always)]
-            pub fn get4(c: &[[f32; 4]]) -> [W; 4] {
-                let c = &c[..L];
-                unsafe {
-                    // No closures here: one would not be compiled for AVX, nor inline its loads.
-                    let r = [
-                        _mm256_loadu2_m128(c[4].as_ptr(), c[0].as_ptr()),
-                        _mm256_loadu2_m128(c[5].as_ptr(), c[1].as_ptr()),
-                        _mm256_loadu2_m128(c[6].as_ptr(), c[2].as_ptr()),
-                        _mm256_loadu2_m128(c[7].as_ptr(), c[3].as_ptr()),
-                    ];
-                    let t0 = _mm256_unpacklo_ps(r[0], r[1]);
-                    let t1 = _mm256_unpacklo_ps(r[2], r[3]);
-                    let t2 = _mm256_unpackhi_ps(r[0], r[1]);
-                    let t3 = _mm256_unpackhi_ps(r[2], r[3]);
-                    [
-                        W(_mm256_shuffle_ps::<0b01_00_01_00>(t0, t1)),
-                        W(_mm256_shuffle_ps::<0b11_10_11_10>(t0, t1)),
-                        W(_mm256_shuffle_ps::<0b01_00_01_00>(t2, t3)),
-                        W(_mm256_shuffle_ps::<0b11_10_11_10>(t2, t3)),
-                    ]
-                }
-            }
-            /// The L quaternions of `c` from the vectors of their components.
-            #[inline(always)]
-            pub fn put4(c: &mut [[f32; 4]], v: [W; 4]) {
-                let c = &mut c[..L];
-                unsafe {
-                    let t0 = _mm256_unpacklo_ps(v[0].0, v[1].0);
-                    let t1 = _mm256_unpacklo_ps(v[2].0, v[3].0);
-                    let t2 = _mm256_unpackhi_ps(v[0].0, v[1].0);
-                    let t3 = _mm256_unpackhi_ps(v[2].0, v[3].0);
-                    let r = [
-                        _mm256_shuffle_ps::<0b01_00_01_00>(t0, t1),
-                        _mm256_shuffle_ps::<0b11_10_11_10>(t0, t1),
-                        _mm256_shuffle_ps::<0b01_00_01_00>(t2, t3),
-                        _mm256_shuffle_ps::<0b11_10_11_10>(t2, t3),
-                    ];
-                    let p = c.as_mut_ptr() as *mut f32;
-                    for (k, r) in r.into_iter().enumerate() {
-                        _mm256_storeu2_m128(p.add(4 * (k + 4)), p.add(4 * k), r);
-                    }
-                }
-            }
-            /// The components of the L 3-vectors of `c`, one vector each.
-            #[inline(always)]
-            pub fn get3(c: &[[f32; 3]]) -> [W; 3] {
-                let c = &c[..L];
-                unsafe {
-                    let p = c.as_ptr() as *const f32;
-                    let r0 = _mm256_loadu2_m128(p.add(12), p);
-                    let r1 = _mm256_loadu2_m128(p.add(16), p.add(4));
-                    let r2 = _mm256_loadu2_m128(p.add(20), p.add(8));
-                    let x = _mm256_shuffle_ps::<0b10_00_11_00>(r0, _mm256_shuffle_ps::<0b00_01_00_10>(r1, r2));
-                    let y = _mm256_shuffle_ps::<0b10_00_10_00>(
-                        _mm256_shuffle_ps::<0b00_00_00_01>(r0, r1),
-                        _mm256_shuffle_ps::<0b00_10_00_11>(r1, r2),
-                    );
-                    let z = _mm256_shuffle_ps::<0b10_00_10_00>(
-                        _mm256_shuffle_ps::<0b00_01_00_10>(r0, r1),
-                        _mm256_shuffle_ps::<0b00_11_00_00>(r2, r2),
-                    );
-                    [W(x), W(y), W(z)]
-                }
-            }
-            /// The L 3-vectors of `c` from the vectors of their components.
-            #[inline(always)]
-            pub fn put3(c: &mut [[f32; 3]], v: [W; 3]) {
-                let c = &mut c[..L];
-                unsafe {
-                    let (x, y, z) = (v[0].0, v[1].0, v[2].0);
-                    let p = c.as_mut_ptr() as *mut f32;
-                    let r0 = _mm256_shuffle_ps::<0b10_00_10_00>(
-                        _mm256_shuffle_ps::<0b01_00_01_00>(x, y),
-                        _mm256_shuffle_ps::<0b10_01_01_00>(z, x),
-                    );
-                    let r1 = _mm256_shuffle_ps::<0b10_00_10_00>(
-                        _mm256_shuffle_ps::<0b10_01_10_01>(y, z),
-                        _mm256_shuffle_ps::<0b11_10_11_10>(x, y),
-                    );
-                    let r2 = _mm256_shuffle_ps::<0b10_00_10_00>(
-                        _mm256_shuffle_ps::<0b11_11_11_10>(z, x),
-                        _mm256_shuffle_ps::<0b11_11_11_11>(y, z),
-                    );
-                    _mm256_storeu2_m128(p.add(12), p, r0);
-                    _mm256_storeu2_m128(p.add(16), p.add(4), r1);
-                    _mm256_storeu2_m128(p.add(20), p.add(8), r2);
-                }
-            }
-        },
+        Scalar::F32 => transposes_f32(Isa::Avx),
         Scalar::F64 => quote! {
             /// The components of the L quaternions of `c`, one vector each.
             #[inline(always)]
@@ -550,4 +380,145 @@ fn transposes_avx(scalar: Scalar) -> proc_macro2::TokenStream {
             }
         },
     }
+}
+
+/// `get4`, `put4`, `get3` and `put3` of `f32`: the same shuffles on SSE2's one 128-bit register
+/// and on each 128-bit half of AVX's, which holds elements 0-3 low and 4-7 high; only the loads
+/// and stores differ. Four rows [a b c d] are transposed with two rounds of unpacking; twelve
+/// floats [x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3] with two or three shuffles per component.
+fn transposes_f32(isa: Isa) -> proc_macro2::TokenStream {
+    let p = match isa {
+        Isa::Sse2 => "_mm",
+        Isa::Avx => "_mm256",
+    };
+    let f = |op: &str| format_ident!("{p}_{op}_ps");
+    let (lo, hi, shuffle) = (f("unpacklo"), f("unpackhi"), f("shuffle"));
+    // The loads and stores of row k: of quaternion k (and k + 4), of the 3-vectors' floats
+    // 4k..4k + 4 (and 12 on). Written out for each k: a closure would not be compiled for AVX,
+    // and would call its intrinsics out of line.
+    let (row4, row3): (Vec<_>, Vec<_>) = (0..4usize)
+        .map(|k| {
+            let (o, h, oh, k) = (lit(4 * k), lit(k + 4), lit(4 * k + 12), lit(k));
+            match isa {
+                Isa::Sse2 => (
+                    quote! { _mm_loadu_ps(c[#k].as_ptr()) },
+                    quote! { _mm_loadu_ps(p.add(#o)) },
+                ),
+                Isa::Avx => (
+                    quote! { _mm256_loadu2_m128(c[#h].as_ptr(), c[#k].as_ptr()) },
+                    quote! { _mm256_loadu2_m128(p.add(#oh), p.add(#o)) },
+                ),
+            }
+        })
+        .unzip();
+    let store4 = |k: usize, r: proc_macro2::TokenStream| {
+        let (h, k) = (lit(k + 4), lit(k));
+        match isa {
+            Isa::Sse2 => quote! { _mm_storeu_ps(c[#k].as_mut_ptr(), #r); },
+            Isa::Avx => {
+                quote! { _mm256_storeu2_m128(c[#h].as_mut_ptr(), c[#k].as_mut_ptr(), #r); }
+            }
+        }
+    };
+    let store3 = |k: usize, r: proc_macro2::TokenStream| {
+        let (o, oh) = (lit(4 * k), lit(4 * k + 12));
+        match isa {
+            Isa::Sse2 => quote! { _mm_storeu_ps(p.add(#o), #r); },
+            Isa::Avx => quote! { _mm256_storeu2_m128(p.add(#oh), p.add(#o), #r); },
+        }
+    };
+    let stores4: Vec<_> = [
+        (0, 0b01_00_01_00, 0, 1),
+        (1, 0b11_10_11_10, 0, 1),
+        (2, 0b01_00_01_00, 2, 3),
+        (3, 0b11_10_11_10, 2, 3),
+    ]
+    .iter()
+    .map(|&(k, imm, a, b)| {
+        let (a, b) = (format_ident!("t{a}"), format_ident!("t{b}"));
+        let imm = proc_macro2::Literal::i32_unsuffixed(imm);
+        store4(k, quote! { #shuffle::<#imm>(#a, #b) })
+    })
+    .collect();
+    let v3 = [
+        store3(
+            0,
+            quote! { #shuffle::<0b10_00_10_00>(#shuffle::<0b01_00_01_00>(x, y), #shuffle::<0b10_01_01_00>(z, x)) },
+        ),
+        store3(
+            1,
+            quote! { #shuffle::<0b10_00_10_00>(#shuffle::<0b10_01_10_01>(y, z), #shuffle::<0b11_10_11_10>(x, y)) },
+        ),
+        store3(
+            2,
+            quote! { #shuffle::<0b10_00_10_00>(#shuffle::<0b11_11_11_10>(z, x), #shuffle::<0b11_11_11_11>(y, z)) },
+        ),
+    ];
+    let (r3a, r3b, r3c) = (&row3[0], &row3[1], &row3[2]);
+    quote! {
+        /// The components of the L quaternions of `c`, one vector each.
+        #[inline(always)]
+        pub fn get4(c: &[[f32; 4]]) -> [W; 4] {
+            let c = &c[..L];
+            unsafe {
+                let r = [#(#row4),*];
+                let t0 = #lo(r[0], r[1]);
+                let t1 = #lo(r[2], r[3]);
+                let t2 = #hi(r[0], r[1]);
+                let t3 = #hi(r[2], r[3]);
+                [
+                    W(#shuffle::<0b01_00_01_00>(t0, t1)),
+                    W(#shuffle::<0b11_10_11_10>(t0, t1)),
+                    W(#shuffle::<0b01_00_01_00>(t2, t3)),
+                    W(#shuffle::<0b11_10_11_10>(t2, t3)),
+                ]
+            }
+        }
+        /// The L quaternions of `c` from the vectors of their components.
+        #[inline(always)]
+        pub fn put4(c: &mut [[f32; 4]], v: [W; 4]) {
+            let c = &mut c[..L];
+            unsafe {
+                let t0 = #lo(v[0].0, v[1].0);
+                let t1 = #lo(v[2].0, v[3].0);
+                let t2 = #hi(v[0].0, v[1].0);
+                let t3 = #hi(v[2].0, v[3].0);
+                #(#stores4)*
+            }
+        }
+        /// The components of the L 3-vectors of `c`, one vector each.
+        #[inline(always)]
+        pub fn get3(c: &[[f32; 3]]) -> [W; 3] {
+            let c = &c[..L];
+            let p = c.as_ptr() as *const f32;
+            unsafe {
+                let (r0, r1, r2) = (#r3a, #r3b, #r3c);
+                let x = #shuffle::<0b10_00_11_00>(r0, #shuffle::<0b00_01_00_10>(r1, r2));
+                let y = #shuffle::<0b10_00_10_00>(
+                    #shuffle::<0b00_00_00_01>(r0, r1),
+                    #shuffle::<0b00_10_00_11>(r1, r2),
+                );
+                let z = #shuffle::<0b10_00_10_00>(
+                    #shuffle::<0b00_01_00_10>(r0, r1),
+                    #shuffle::<0b00_11_00_00>(r2, r2),
+                );
+                [W(x), W(y), W(z)]
+            }
+        }
+        /// The L 3-vectors of `c` from the vectors of their components.
+        #[inline(always)]
+        pub fn put3(c: &mut [[f32; 3]], v: [W; 3]) {
+            let c = &mut c[..L];
+            let p = c.as_mut_ptr() as *mut f32;
+            unsafe {
+                let (x, y, z) = (v[0].0, v[1].0, v[2].0);
+                #(#v3)*
+            }
+        }
+    }
+}
+
+/// An index or offset as the code writes it (`4`, not `4usize`).
+fn lit(n: usize) -> proc_macro2::Literal {
+    proc_macro2::Literal::usize_unsuffixed(n)
 }

@@ -10,6 +10,7 @@ use quote::quote;
 
 use quatspec_core::model::Type;
 
+use crate::plan::Arith;
 use crate::{ast, Scalar};
 
 pub use lanes::LaneOps;
@@ -25,6 +26,17 @@ pub(crate) mod prec {
     pub const MUL: u8 = 5;
     pub const UNARY: u8 = 6;
     pub const ATOM: u8 = 7;
+}
+
+/// The precedence level and the Rust operator of an arithmetic operation.
+pub(crate) fn arith(op: Arith) -> (u8, syn::BinOp) {
+    use syn::BinOp;
+    match op {
+        Arith::Add => (prec::ADD, BinOp::Add(Default::default())),
+        Arith::Sub => (prec::ADD, BinOp::Sub(Default::default())),
+        Arith::Mul => (prec::MUL, BinOp::Mul(Default::default())),
+        Arith::Div => (prec::MUL, BinOp::Div(Default::default())),
+    }
 }
 
 /// The Rust type of a value of type `ty` in `scalar`'s code.

@@ -10,9 +10,7 @@ use syn::{BinOp, Expr, Pat, UnOp};
 use quatspec_core::model::{CmpOp, Type};
 
 use crate::ast;
-use crate::plan::{
-    Arith, Branch, Logic, Name, PExpr, PStmt, Plan, Region, Unpack, ValType, Written,
-};
+use crate::plan::{Branch, Logic, Name, PExpr, PStmt, Plan, Region, Unpack, ValType, Written};
 use crate::Scalar;
 
 use super::prec::{ADD, AND, ATOM, CMP, MUL, OR, UNARY};
@@ -394,12 +392,7 @@ impl Renderer {
                 }
             }
             PExpr::Arith(op, a, b) => {
-                let (prec, op) = match op {
-                    Arith::Add => (ADD, BinOp::Add(Default::default())),
-                    Arith::Sub => (ADD, BinOp::Sub(Default::default())),
-                    Arith::Mul => (MUL, BinOp::Mul(Default::default())),
-                    Arith::Div => (MUL, BinOp::Div(Default::default())),
-                };
+                let (prec, op) = super::arith(*op);
                 (
                     ast::binary(self.wrap(a, prec), op, self.wrap(b, prec + 1)),
                     prec,

@@ -17,10 +17,10 @@ use quatspec_core::model::{CmpOp, Func};
 use crate::ast;
 use std::collections::BTreeSet;
 
-use crate::plan::{Arith, Logic, Name, PExpr, PStmt, Plan};
+use crate::plan::{Logic, Name, PExpr, PStmt, Plan};
 use crate::Scalar;
 
-use super::prec::{ADD, AND, ATOM, MUL, OR, UNARY};
+use super::prec::{AND, ATOM, OR, UNARY};
 
 /// The vector code of a plan, after its parameters' components are bound, each as a vector
 /// under the name the plan unpacks it to.
@@ -144,12 +144,7 @@ impl Renderer {
             ),
             PExpr::Not { x, .. } => self.call("not", &[x])?,
             PExpr::Arith(op, a, b) => {
-                let (prec, op) = match op {
-                    Arith::Add => (ADD, BinOp::Add(Default::default())),
-                    Arith::Sub => (ADD, BinOp::Sub(Default::default())),
-                    Arith::Mul => (MUL, BinOp::Mul(Default::default())),
-                    Arith::Div => (MUL, BinOp::Div(Default::default())),
-                };
+                let (prec, op) = super::arith(*op);
                 (
                     ast::binary(self.wrap(a, prec)?, op, self.wrap(b, prec + 1)?),
                     prec,
