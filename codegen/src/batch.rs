@@ -318,7 +318,7 @@ fn item(
                 .collect();
             let mut stages = Vec::new();
             for (isa, k) in &ks {
-                let stage = chunks(k, *isa, plan, &e.params, e.ret, b, &element, &args)?;
+                let stage = chunks(k, *isa, scalar, plan, &e.params, e.ret, b, &element, &args)?;
                 stages.push(match isa {
                     Isa::Sse2 => stage,
                     Isa::Avx => avx_stage(stage, &signature, &names, target.backend),
@@ -389,6 +389,7 @@ fn avx_stage(
 fn chunks(
     k: &Kernel,
     isa: Isa,
+    scalar: Scalar,
     plan: &Plan,
     params: &[Param],
     ret: Type,
@@ -397,6 +398,20 @@ fn chunks(
     args: &[proc_macro2::TokenStream],
 ) -> Option<proc_macro2::TokenStream> {
     let wide = format_ident!("{}", isa.module_name());
+    // AVX's f32 kernels that load and store nothing but quaternions take the elements in the
+    // lanes of `PAIRED_LANE`, with a whole 256-bit load per pair (`get4_paired`).
+    let paired = isa == Isa::Avx
+        && scalar == Scalar::F32
+        && ret == Type::Quat
+        && params
+            .iter()
+            .zip(b.takes)
+            .all(|(p, t)| p.ty == Type::Quat || matches!(t, Takes::Once));
+    let (get4, put4) = if paired {
+        (format_ident!("get4_paired"), format_ident!("put4_paired"))
+    } else {
+        (format_ident!("get4"), format_ident!("put4"))
+    };
     // The loads of parameters taken once, before the loop, and of the others, in it.
     let (mut fixed, mut loads) = (Vec::new(), Vec::new());
     for (param, takes) in params.iter().zip(b.takes) {
@@ -426,7 +441,7 @@ fn chunks(
             .collect();
         match (takes, param.ty) {
             (Takes::Each, Type::Quat) => {
-                loads.push(quote! { let [#(#pats),*] = #wide::get4(&#p[i..]); })
+                loads.push(quote! { let [#(#pats),*] = #wide::#get4(&#p[i..]); })
             }
             (Takes::Each, Type::Vec3) => {
                 loads.push(quote! { let [#(#pats),*] = #wide::get3(&#p[i..]); })
@@ -441,7 +456,7 @@ fn chunks(
     }
     let values = &k.values;
     let store = match ret {
-        Type::Quat => quote! { #wide::put4(o, [#(#values),*]); },
+        Type::Quat => quote! { #wide::#put4(o, [#(#values),*]); },
         Type::Vec3 => quote! { #wide::put3(o, [#(#values),*]); },
         Type::Mat3 => quote! { #wide::put_mat3(o, [#(#values),*]); },
         _ => return None,
@@ -451,11 +466,16 @@ fn chunks(
         quote! {}
     } else {
         let masks = k.cold.iter().map(|m| format_ident!("{}", &**m));
+        let lane = if paired {
+            quote! { #wide::PAIRED_LANE[j] }
+        } else {
+            quote! { j }
+        };
         quote! {
             let cold = #(#masks)|*;
             if cold != 0 {
                 for (j, o) in o.iter_mut().enumerate() {
-                    if cold >> j & 1 != 0 {
+                    if cold >> #lane & 1 != 0 {
                         let i = i + j;
                         *o = #element(#(#args),*);
                     }

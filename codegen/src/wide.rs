@@ -455,6 +455,55 @@ fn transposes_f32(isa: Isa) -> proc_macro2::TokenStream {
         ),
     ];
     let (r3a, r3b, r3c) = (&row3[0], &row3[1], &row3[2]);
+    let paired = (isa == Isa::Avx).then(|| {
+        quote! {
+            /// The lane of element k of 8 in `get4_paired` and `put4_paired`: 0, 2, 4, 6 in the
+            /// low half, 1, 3, 5, 7 in the high one.
+            pub const PAIRED_LANE: [u32; 8] = [0, 4, 1, 5, 2, 6, 3, 7];
+            /// `get4` with one 256-bit load of each pair of quaternions (2k, 2k + 1) and the
+            /// elements in the lanes of `PAIRED_LANE`: for kernels that load and store nothing
+            /// but quaternions.
+            #[inline(always)]
+            pub fn get4_paired(c: &[[f32; 4]]) -> [W; 4] {
+                let c = &c[..L];
+                unsafe {
+                    let p = c.as_ptr() as *const f32;
+                    let r = [
+                        _mm256_loadu_ps(p),
+                        _mm256_loadu_ps(p.add(8)),
+                        _mm256_loadu_ps(p.add(16)),
+                        _mm256_loadu_ps(p.add(24)),
+                    ];
+                    let t0 = _mm256_unpacklo_ps(r[0], r[1]);
+                    let t1 = _mm256_unpacklo_ps(r[2], r[3]);
+                    let t2 = _mm256_unpackhi_ps(r[0], r[1]);
+                    let t3 = _mm256_unpackhi_ps(r[2], r[3]);
+                    [
+                        W(_mm256_shuffle_ps::<0b01_00_01_00>(t0, t1)),
+                        W(_mm256_shuffle_ps::<0b11_10_11_10>(t0, t1)),
+                        W(_mm256_shuffle_ps::<0b01_00_01_00>(t2, t3)),
+                        W(_mm256_shuffle_ps::<0b11_10_11_10>(t2, t3)),
+                    ]
+                }
+            }
+            /// `put4` for the lanes of `get4_paired`.
+            #[inline(always)]
+            pub fn put4_paired(c: &mut [[f32; 4]], v: [W; 4]) {
+                let c = &mut c[..L];
+                unsafe {
+                    let p = c.as_mut_ptr() as *mut f32;
+                    let t0 = _mm256_unpacklo_ps(v[0].0, v[1].0);
+                    let t1 = _mm256_unpacklo_ps(v[2].0, v[3].0);
+                    let t2 = _mm256_unpackhi_ps(v[0].0, v[1].0);
+                    let t3 = _mm256_unpackhi_ps(v[2].0, v[3].0);
+                    _mm256_storeu_ps(p, _mm256_shuffle_ps::<0b01_00_01_00>(t0, t1));
+                    _mm256_storeu_ps(p.add(8), _mm256_shuffle_ps::<0b11_10_11_10>(t0, t1));
+                    _mm256_storeu_ps(p.add(16), _mm256_shuffle_ps::<0b01_00_01_00>(t2, t3));
+                    _mm256_storeu_ps(p.add(24), _mm256_shuffle_ps::<0b11_10_11_10>(t2, t3));
+                }
+            }
+        }
+    });
     quote! {
         /// The components of the L quaternions of `c`, one vector each.
         #[inline(always)]
@@ -515,6 +564,7 @@ fn transposes_f32(isa: Isa) -> proc_macro2::TokenStream {
                 #(#v3)*
             }
         }
+        #paired
     }
 }
 
