@@ -114,7 +114,7 @@ struct Target {
 }
 
 /// The batch functions whose element function is in `generated`, in [`BATCHES`]' order, and
-/// the module `wide` if one of them runs a vector kernel. `graphs` holds the expansions of the
+/// the modules `wide` and `wide_avx` if one of them runs vector kernels. `graphs` holds the expansions of the
 /// layout's entries by index, as [`crate::module`] fills it.
 pub(crate) fn items(
     spec: &Spec,
@@ -199,9 +199,9 @@ fn local_fn(plan: &Plan, e: &Entry, scalar: Scalar) -> syn::Stmt {
     syn::Stmt::Item(ast::item_fn(attrs, sig, ast::block(stmts, value).stmts))
 }
 
-/// Batch function `b`, computing entry `e` (its element function, or its `via`) with `kernel`
-/// (of `e`'s plan `plan`) where it has one; with `local`, the note to say and the local function
-/// of `e`, which is not a function of the module.
+/// Batch function `b`, computing entry `e` (its element function, or its `via`) with `kernel`,
+/// one per instruction set (of `e`'s plan `plan`), where it has them; with `local`, the note to
+/// say and the local function of `e`, which is not a function of the module.
 fn item(
     e: &Entry,
     target: Target,
