@@ -1,6 +1,7 @@
 //! The batch functions of a module (`mul_slice`, `rotate_many`, ...): for every element, the
-//! result of a generated function, bit for bit. Which exist, and the shape of their parameters,
-//! is data (`BATCHES`); their element functions come from the spec.
+//! result of a generated function, bit for bit, or of another entry of the spec that computes
+//! it (`rotate_many`'s R(q) p). Which exist, and the shape of their parameters, is data
+//! (`BATCHES`); what they compute comes from the spec.
 //!
 //! Where the element function's plan has a vector form ([`crate::render::wide`]), the batch
 //! function runs it on x86-64 over as many elements as a register holds, in a structure of
