@@ -21,6 +21,7 @@ pub mod strategies;
 
 pub use api::{Absent, Api, Module, SvF32, SvF64, VsF32, VsF64, M3, M4, Q, V};
 pub use error_model::Compared;
+pub(crate) use reference::rotation_matrix_of;
 
 /// The functions an implementation left out that were called on this thread since the last
 /// call (the record is cleared): the conventions probe reads it as the runner does.

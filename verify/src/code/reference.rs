@@ -69,3 +69,26 @@ pub(super) fn col4(q: &Q) -> Col<f64> {
 pub(super) fn col_to_q(c: &Col<f64>) -> Q {
     [c[0], c[1], c[2], c[3]]
 }
+
+/// The rotation matrix of a unit q (math order), R = I + 2s[v]ₓ + 2[v]ₓ², in f64: the inputs of
+/// the checks of from_rotation_matrix and of the audit page's sweeps.
+pub(crate) fn rotation_matrix_of(q: &Q) -> M3 {
+    let [s, x, y, z] = *q;
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - s * z),
+            2.0 * (x * z + s * y),
+        ],
+        [
+            2.0 * (x * y + s * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - s * x),
+        ],
+        [
+            2.0 * (x * z - s * y),
+            2.0 * (y * z + s * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}

@@ -10,6 +10,7 @@
 
 use quatspec_core::Layout;
 
+use crate::code::rotation_matrix_of;
 use crate::vectors::functions::{self, Arg, Env};
 use crate::vectors::{error_ulp, generate_with, Generated, Implementation, Precision, Value};
 
@@ -254,28 +255,6 @@ fn mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
     ]
 }
 
-/// The rotation matrix of a unit q (math order), in f64.
-fn matrix(q: [f64; 4]) -> [[f64; 3]; 3] {
-    let [s, x, y, z] = q;
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - s * z),
-            2.0 * (x * z + s * y),
-        ],
-        [
-            2.0 * (x * y + s * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - s * x),
-        ],
-        [
-            2.0 * (x * z - s * y),
-            2.0 * (y * z + s * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ]
-}
-
 /// A sweep's arguments at distance d, math order, rounded to the type.
 fn inputs(id: &str, d: f64, p: Precision) -> Vec<Arg> {
     let r = |x: f64| p.round(x);
@@ -286,7 +265,7 @@ fn inputs(id: &str, d: f64, p: Precision) -> Vec<Arg> {
     let near_one = [cosine(d), along[0], along[1], along[2]];
     match id {
         "sweep-from-rotation-matrix" => {
-            let m = matrix([
+            let m = rotation_matrix_of(&[
                 d,
                 AXIS[0] * cosine(d),
                 AXIS[1] * cosine(d),

@@ -6,6 +6,7 @@ use proptest::prelude::*;
 use crate::code::api::{math, Api, M3, Q};
 use crate::code::error_model::{checked_answer, dd, dist, eta, neg, nmax, nmin, Compared};
 use crate::code::inputs::{unit_one, unit_s};
+use crate::code::reference::rotation_matrix_of;
 use crate::code::runner::{Def, Inputs, Suite};
 use crate::code::strategies::unit_quat;
 
@@ -97,28 +98,6 @@ fn rotation_matrices<A: Api>() -> Inputs<(M3,)> {
         })
         .boxed();
     (hard, random)
-}
-
-/// The rotation matrix of a unit q (math order), R = I + 2s[v]ₓ + 2[v]ₓ², in f64.
-fn rotation_matrix_of(q: &Q) -> M3 {
-    let [s, x, y, z] = *q;
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - s * z),
-            2.0 * (x * z + s * y),
-        ],
-        [
-            2.0 * (x * y + s * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - s * x),
-        ],
-        [
-            2.0 * (x * z - s * y),
-            2.0 * (y * z + s * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ]
 }
 
 /// from_rotation_matrix(to_rotation_matrix(q)) = ±q, with s >= 0.
