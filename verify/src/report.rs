@@ -31,6 +31,20 @@ pub fn table(checks: &[Check]) -> String {
     s
 }
 
+/// How a failed check or a finding fails: as polynomials, or on how many of its cases.
+pub(crate) fn how_it_fails(c: &Check) -> String {
+    if c.scalar == Scalar::Exact {
+        "the two sides differ as polynomials (exact)".to_string()
+    } else {
+        format!(
+            "false on {} of {} cases ({})",
+            c.failures,
+            c.cases,
+            c.scalar.name()
+        )
+    }
+}
+
 /// The findings, each with its first counterexample.
 pub fn findings(checks: &[Check]) -> String {
     let mut s = String::new();
@@ -38,16 +52,7 @@ pub fn findings(checks: &[Check]) -> String {
         .iter()
         .filter(|c| matches!(c.status, Status::Failed | Status::Finding))
     {
-        let how = if c.scalar == Scalar::Exact {
-            "the two sides differ as polynomials (exact)".to_string()
-        } else {
-            format!(
-                "false on {} of {} cases ({})",
-                c.failures,
-                c.cases,
-                c.scalar.name()
-            )
-        };
+        let how = how_it_fails(c);
         let verdict = if c.status == Status::Failed {
             "FAILED"
         } else {

@@ -11,7 +11,7 @@ use super::sweeps::{self, Distribution, Histogram, Sweep, BINS};
 use super::{math, plots};
 use crate::adapters::Audited;
 use crate::vectors::Precision;
-use crate::{Check, Input, Scalar, Status};
+use crate::{Check, Input, Status};
 
 /// Text for HTML: `&`, `<`, `>` and `"` escaped.
 pub fn escape(s: &str) -> String {
@@ -547,16 +547,7 @@ fn findings(o: &mut Out, checks: &[&Check]) {
         } else {
             ("finding-box", "finding")
         };
-        let how = if c.scalar == Scalar::Exact {
-            "the two sides differ as polynomials (exact)".to_string()
-        } else {
-            format!(
-                "false on {} of {} cases ({})",
-                c.failures,
-                c.cases,
-                c.scalar.name()
-            )
-        };
+        let how = crate::report::how_it_fails(c);
         let _ = write!(
             o.s,
             "<div class=\"{class}\"><p><b>{verdict}</b>: {} — {how}.</p>",
