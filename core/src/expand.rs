@@ -7,6 +7,7 @@
 use crate::graph::{Graph, Id};
 use crate::layout::Layout;
 use crate::model::*;
+use crate::rational::Rational;
 
 /// A value during expansion: node ids in mathematical order.
 #[derive(Clone, Debug, PartialEq)]
@@ -139,7 +140,11 @@ pub fn expand_with(spec: &Spec, idx: usize, layout: Layout, expr: &TExpr) -> Exp
         .enumerate()
         .map(|(i, p)| param_value(&mut g, layout, i, p.ty))
         .collect();
-    let mut x = Expander { spec, g: &mut g };
+    let mut x = Expander {
+        spec,
+        g: &mut g,
+        vars: crate::diff::VARIABLES,
+    };
     let v = x.eval_in(idx, args, expr);
     let outputs = store(layout, &v);
     Expanded {
@@ -171,7 +176,11 @@ pub fn expand_many(
         .collect();
     let mut outs = Vec::new();
     for &(idx, expr) in exprs {
-        let mut x = Expander { spec, g: &mut g };
+        let mut x = Expander {
+            spec,
+            g: &mut g,
+            vars: crate::diff::VARIABLES,
+        };
         let v = x.eval_in(idx, args.clone(), expr);
         outs.push(store(layout, &v));
     }
@@ -181,6 +190,8 @@ pub fn expand_many(
 struct Expander<'a> {
     spec: &'a Spec,
     g: &'a mut Graph,
+    /// The parameter index of the variables the next `jacobian` takes ([`crate::diff`]).
+    vars: u16,
 }
 
 fn zip3<T>(mut f: impl FnMut(usize) -> T) -> [T; 3] {
@@ -304,6 +315,7 @@ impl Expander<'_> {
                 let x = self.eval(env, a).scalar();
                 Value::B(self.g.not(x))
             }
+            TKind::Builtin(Builtin::Jacobian, args) => self.jacobian(env, &args[0], &args[1]),
             TKind::Builtin(bi, args) => {
                 let vals: Vec<Value> = args.iter().map(|a| self.eval(env, a)).collect();
                 self.builtin(*bi, &vals)
@@ -383,6 +395,92 @@ impl Expander<'_> {
         }
     }
 
+    /// `jacobian(e, p)` ([`Builtin::Jacobian`]): `p` moved by variables δ of its own, to first
+    /// order `p ⊗ exp(δ/2) = p ⊗ (1, δ/2)` for a quaternion and `p + δ` otherwise, `e` expanded
+    /// over the moved `p`, and its derivatives at δ = 0 ([`crate::diff::at_origin`]) in
+    /// coordinates: `2 vec(y* ⊗ dy)` for a quaternion `y` (the derivative of
+    /// `to_rotation_vector(y* ⊗ y')` at `y' = y` for unit `y`), `dy` otherwise.
+    fn jacobian(&mut self, env: &mut [Option<Value>], e: &TExpr, p: &TExpr) -> Value {
+        let TKind::Local(slot) = p.kind else {
+            panic!(
+                "expansion: `jacobian` of a non-parameter (line {}), which the check refuses",
+                p.pos.line
+            )
+        };
+        let at = env[slot].clone().unwrap_or_else(|| {
+            panic!(
+                "expansion: `jacobian` of an unbound slot (line {})",
+                p.pos.line
+            )
+        });
+        let vars = self.vars;
+        let n = if matches!(at, Value::S(_)) { 1 } else { 3 };
+        let d: Vec<Id> = (0..n).map(|k| self.g.input(vars as usize, k)).collect();
+        let moved = match &at {
+            Value::Q(q) => {
+                let half = self.g.constant(Rational::new(1, 2).expect("1/2"));
+                let h: Vec<Id> = d.iter().map(|x| self.g.mul(half, *x)).collect();
+                let v = [q[1], q[2], q[3]];
+                let vh = self.dot(&v, &h);
+                let s = self.g.sub(q[0], vh);
+                let c = self.cross(&v, &h);
+                let out = zip3(|i| {
+                    let sh = self.g.mul(q[0], h[i]);
+                    let a = self.g.add(sh, v[i]);
+                    self.g.add(a, c[i])
+                });
+                Value::Q([s, out[0], out[1], out[2]])
+            }
+            Value::V(v) => Value::V(zip3(|i| self.g.add(v[i], d[i]))),
+            Value::S(x) => Value::S(self.g.add(*x, d[0])),
+            other => panic!("expansion: `jacobian` with respect to {other:?}"),
+        };
+        let mut local = env.to_vec();
+        local[slot] = Some(moved);
+        self.vars = vars - 1;
+        let y = self.eval(&mut local, e);
+        self.vars = vars;
+        let (y0, t) = crate::diff::at_origin(self.g, &y.flat(), vars, n);
+        let cols: Vec<Vec<Id>> = t
+            .iter()
+            .map(|tk| match y {
+                Value::Q(_) => {
+                    // vec(y* ⊗ t) = s t_v - t_s v - v × t_v, doubled.
+                    let (s, v, ts, tv) = (y0[0], &y0[1..], tk[0], &tk[1..]);
+                    let c = self.cross(v, tv);
+                    let two = self.g.int(2);
+                    (0..3)
+                        .map(|i| {
+                            let a = self.g.mul(s, tv[i]);
+                            let b = self.g.mul(ts, v[i]);
+                            let ab = self.g.sub(a, b);
+                            let r = self.g.sub(ab, c[i]);
+                            self.g.mul(two, r)
+                        })
+                        .collect()
+                }
+                _ => tk.clone(),
+            })
+            .collect();
+        match (cols[0].len(), n) {
+            (3, 3) => Value::M3(zip3(|i| zip3(|j| cols[j][i]))),
+            (3, 1) => Value::V(zip3(|i| cols[0][i])),
+            (1, 3) => Value::R(zip3(|j| cols[j][0])),
+            (1, 1) => Value::S(cols[0][0]),
+            (r, c) => panic!("expansion: a {r}x{c} jacobian, which the check refuses"),
+        }
+    }
+
+    /// `a × b`.
+    fn cross(&mut self, a: &[Id], b: &[Id]) -> [Id; 3] {
+        let mut c = |i: usize, j: usize| {
+            let p = self.g.mul(a[i], b[j]);
+            let q = self.g.mul(a[j], b[i]);
+            self.g.sub(p, q)
+        };
+        [c(1, 2), c(2, 0), c(0, 1)]
+    }
+
     fn product(&mut self, a: &Value, b: &Value) -> Value {
         match (a, b) {
             (Value::M3(m), Value::V(v)) => Value::V(zip3(|i| self.dot(&m[i], v))),
@@ -425,14 +523,7 @@ impl Expander<'_> {
                 Value::S(self.g.call(f, ids))
             }
             (Builtin::Dot, [a, b]) => Value::S(self.dot(&a.flat(), &b.flat())),
-            (Builtin::Cross, [Value::V(a), Value::V(b)]) => {
-                let c = |g: &mut Graph, i: usize, j: usize| {
-                    let p = g.mul(a[i], b[j]);
-                    let q = g.mul(a[j], b[i]);
-                    g.sub(p, q)
-                };
-                Value::V([c(self.g, 1, 2), c(self.g, 2, 0), c(self.g, 0, 1)])
-            }
+            (Builtin::Cross, [Value::V(a), Value::V(b)]) => Value::V(self.cross(a, b)),
             (Builtin::Skew, [Value::V(v)]) => {
                 let z = self.g.int(0);
                 let n = [self.g.neg(v[0]), self.g.neg(v[1]), self.g.neg(v[2])];

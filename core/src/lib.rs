@@ -6,6 +6,7 @@
 
 pub mod accuracy;
 pub mod check;
+pub mod diff;
 pub mod error;
 pub mod eval;
 pub mod expand;

@@ -337,6 +337,11 @@ pub enum Builtin {
     /// `unlikely(Bool)`: the condition itself; as the condition of an `if`, it marks the
     /// `then` arm as rarely taken, and the generated code computes it out of line.
     Unlikely,
+    /// `jacobian(e, p)`: the derivative of `e` with respect to the parameter `p`, in the right
+    /// (local) perturbation for quaternions (`q ⊗ exp(δ/2)` in, `2 vec(y* ⊗ dy)` out) and
+    /// ordinary coordinates for vectors and scalars: rows for `e`'s coordinates, columns for
+    /// `p`'s.
+    Jacobian,
 }
 
 /// A field selected from a value.

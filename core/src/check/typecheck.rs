@@ -23,6 +23,8 @@ pub(crate) struct Checker<'a> {
     pub(crate) calls: Vec<(usize, Pos)>,
     /// How deep in an expression the check is ([`MAX_DEPTH`]).
     depth: usize,
+    /// The number of parameters: the first slots of `locals`.
+    params: usize,
 }
 
 fn b(e: TExpr) -> Box<TExpr> {
@@ -38,6 +40,7 @@ impl<'a> Checker<'a> {
             scope: Vec::new(),
             calls: Vec::new(),
             depth: 0,
+            params: sig.params.len(),
         };
         for p in &sig.params {
             ck.bind(&p.name, p.ty);
@@ -438,6 +441,77 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// `jacobian(e, p)`: `p` a parameter, `e` an expression of the parameters (a `let` bound
+    /// before would not move with `p`), both a Scalar, Vec3 or Quat; the result has a row for
+    /// each of `e`'s coordinates and a column for each of `p`'s (3 for a quaternion).
+    fn jacobian(&mut self, pos: Pos, args: Vec<TExpr>) -> Result<TExpr> {
+        let [e, p] = <[TExpr; 2]>::try_from(args).map_err(|a| {
+            self.err(
+                pos,
+                format!(
+                    "`jacobian` takes an expression and a parameter, found {} arguments",
+                    a.len()
+                ),
+            )
+        })?;
+        let TKind::Local(slot) = p.kind else {
+            return Err(self.err(
+                p.pos,
+                "the second argument of `jacobian` must be a parameter",
+            ));
+        };
+        if slot >= self.params {
+            return Err(self.err(
+                p.pos,
+                format!(
+                    "`{}` is a `let` binding: `jacobian` differentiates with respect to a \
+                     parameter",
+                    self.locals[slot].name
+                ),
+            ));
+        }
+        if let Some(l) = first_let_read(&e, self.params) {
+            return Err(self.err(
+                l.pos,
+                format!(
+                    "`jacobian` differentiates an expression of the parameters, and `{}` is a \
+                     `let` binding: write its value in place",
+                    match l.kind {
+                        TKind::Local(s) => self.locals[s].name.as_str(),
+                        _ => "",
+                    }
+                ),
+            ));
+        }
+        let dim = |t: Type| match t {
+            Type::Scalar => Some(1),
+            Type::Vec3 | Type::Quat => Some(3),
+            _ => None,
+        };
+        let (Some(rows), Some(cols)) = (dim(e.ty), dim(p.ty)) else {
+            let bad = if dim(e.ty).is_none() { &e } else { &p };
+            return Err(self.err(
+                bad.pos,
+                format!(
+                    "`jacobian` differentiates a Scalar, Vec3 or Quat with respect to a \
+                     Scalar, Vec3 or Quat, found {}",
+                    bad.ty.name()
+                ),
+            ));
+        };
+        let ty = match (rows, cols) {
+            (3, 3) => Type::Mat3,
+            (3, 1) => Type::Vec3,
+            (1, 3) => Type::Row3,
+            _ => Type::Scalar,
+        };
+        Ok(TExpr {
+            ty,
+            pos,
+            kind: TKind::Builtin(Builtin::Jacobian, vec![e, p]),
+        })
+    }
+
     fn call(&mut self, c: &syn::ExprCall) -> Result<TExpr> {
         let pos = Pos::of(c.span());
         let name = match &*c.func {
@@ -451,6 +525,9 @@ impl<'a> Checker<'a> {
         let mut args = Vec::new();
         for a in &c.args {
             args.push(self.expr(a)?);
+        }
+        if name == "jacobian" && !self.sigs.iter().any(|s| s.name == name) {
+            return self.jacobian(pos, args);
         }
         let tys: Vec<Type> = args.iter().map(|a| a.ty).collect();
         let found = tys.iter().map(|t| t.name()).collect::<Vec<_>>().join(", ");
@@ -691,7 +768,31 @@ const BUILTIN_SIGNATURES: &[(&str, &str)] = &[
     ("eps", "()"),
     ("min_positive", "()"),
     ("unlikely", "(Bool)"),
+    ("jacobian", "(expression, parameter)"),
 ];
+
+/// The first read in `e` of a `let` binding (a slot from `params` on) bound outside `e`.
+fn first_let_read(e: &TExpr, params: usize) -> Option<&TExpr> {
+    fn bound(e: &TExpr, out: &mut Vec<usize>) {
+        match &e.kind {
+            TKind::Let(LetPat::Bind(s), ..) => out.push(*s),
+            TKind::Let(LetPat::Parts(s, v), ..) => out.extend([*s, *v]),
+            _ => {}
+        }
+        e.children().into_iter().for_each(|c| bound(c, out));
+    }
+    fn find<'e>(e: &'e TExpr, params: usize, inner: &[usize]) -> Option<&'e TExpr> {
+        if matches!(e.kind, TKind::Local(s) if s >= params && !inner.contains(&s)) {
+            return Some(e);
+        }
+        e.children()
+            .into_iter()
+            .find_map(|c| find(c, params, inner))
+    }
+    let mut inner = Vec::new();
+    bound(e, &mut inner);
+    find(e, params, &inner)
+}
 
 /// Resolves a built-in function by name and argument types.
 fn builtin(name: &str, tys: &[Type]) -> Option<(Builtin, Type)> {

@@ -485,6 +485,10 @@ impl<'a> EntryRenderer<'a> {
             Builtin::Transpose => self.postfix(one(), "\\top"),
             // A hint for the generated code, not mathematics: the condition itself.
             Builtin::Unlikely => rs[0].clone(),
+            Builtin::Jacobian => R::atom(format!(
+                "\\frac{{\\partial {}}}{{\\partial {}}}",
+                rs[0].s, rs[1].s
+            )),
             Builtin::IsFinite => {
                 R::new(format!("{} \\in \\mathbb{{R}}", at(one(), SUM, true)), REL)
             }
