@@ -27,6 +27,13 @@ pub fn check(file: &str, source: &str, items: &[syn::ItemFn]) -> Result<Spec> {
         calls.push(entry_calls);
     }
     implementations(file, &sigs, &mut entries)?;
+    for (i, s) in sigs.iter().enumerate() {
+        if let Some((target, by, pos)) = &s.implements_jacobian {
+            let (d, p) = jacobian_target(file, &sigs, s, target, by, *pos)?;
+            entries[i].implements_jacobian = Some((d, p));
+            entries[d].jacobian_implementations.push((p, i));
+        }
+    }
     // A call of an entry expands its implementation: the cycles are those of the calls and of
     // each definition with its implementation; sizes and depths are those of what is inlined.
     let effective: Vec<usize> = (0..entries.len())
@@ -71,12 +78,24 @@ fn signatures(file: &str, items: &[syn::ItemFn]) -> Result<Vec<Sig>> {
         }
         sigs.push(sig);
     }
+    // The generated functions beside each entry's own: its checked variant and its Jacobians.
+    let extra = |s: &Sig| -> Vec<(String, Pos)> {
+        let checked = s.checked.iter().map(|(n, p, _)| (n.clone(), *p));
+        let jac = s
+            .jacobians
+            .iter()
+            .map(|(by, p)| (jacobians_name(&s.name, by.len()), *p));
+        checked.chain(jac).collect()
+    };
     for (i, s) in sigs.iter().enumerate() {
-        if let Some((name, pos, _)) = &s.checked {
+        let before: Vec<String> = sigs[..i]
+            .iter()
+            .flat_map(|o| extra(o).into_iter().map(|(n, _)| n))
+            .collect();
+        for (k, (name, pos)) in extra(s).iter().enumerate() {
             let clash = sigs.iter().any(|o| &o.name == name)
-                || sigs[..i]
-                    .iter()
-                    .any(|o| o.checked.as_ref().is_some_and(|c| &c.0 == name));
+                || before.contains(name)
+                || extra(s)[..k].iter().any(|(n, _)| n == name);
             if clash {
                 return Err(SpecError::new(
                     file,
@@ -86,7 +105,81 @@ fn signatures(file: &str, items: &[syn::ItemFn]) -> Result<Vec<Sig>> {
             }
         }
     }
+    for s in &sigs {
+        if let Some((target, by, pos)) = &s.implements_jacobian {
+            jacobian_target(file, &sigs, s, target, by, *pos)?;
+        }
+    }
     Ok(sigs)
+}
+
+/// The entry and parameter index that `#[implements_jacobian(target, by)]` on `s` names: a
+/// public entry with `#[jacobians(..)]` naming `by`, whose parameters `s` takes, and whose
+/// Jacobian by `by` has `s`'s return type.
+fn jacobian_target(
+    file: &str,
+    sigs: &[Sig],
+    s: &Sig,
+    target: &str,
+    by: &str,
+    pos: Pos,
+) -> Result<(usize, usize)> {
+    let err = |msg: String| Err(SpecError::new(file, pos, msg));
+    let Some(d) = sigs.iter().position(|o| o.name == target) else {
+        return err(format!(
+            "`{}` implements a Jacobian of `{target}`, which is not an entry",
+            s.name
+        ));
+    };
+    let def = &sigs[d];
+    let Some(p) = def.params.iter().position(|p| p.name == by) else {
+        return err(format!("`{target}` has no parameter `{by}`"));
+    };
+    if !def.jacobians.as_ref().is_some_and(|(j, _)| j.contains(&p)) {
+        return err(format!(
+            "`{target}` has no `#[jacobians(..)]` naming `{by}`: its generated function would not \
+             use `{}`",
+            s.name
+        ));
+    }
+    let same = def.params.len() == s.params.len()
+        && def
+            .params
+            .iter()
+            .zip(&s.params)
+            .all(|(a, b)| a.name == b.name && a.ty == b.ty);
+    if !same {
+        return err(format!(
+            "`{}` must take the parameters of `{target}`",
+            s.name
+        ));
+    }
+    let want = def.ret.jacobian(def.params[p].ty);
+    if want != Some(s.ret) {
+        return err(format!(
+            "`{}` returns {}, but the Jacobian of `{target}` by `{by}` is a {}",
+            s.name,
+            s.ret.name(),
+            want.map_or("nothing", |t| t.name())
+        ));
+    }
+    if sigs.iter().any(|o| {
+        o.name != s.name
+            && o.implements_jacobian
+                .as_ref()
+                .is_some_and(|(t, b, _)| t == target && b == by)
+    }) {
+        return err(format!(
+            "the Jacobian of `{target}` by `{by}` has two implementations"
+        ));
+    }
+    Ok((d, p))
+}
+
+/// The name of the function that returns `name`'s value and its Jacobians by `n` parameters:
+/// `name_with_jacobian` for one, `name_with_jacobians` for more.
+pub fn jacobians_name(name: &str, n: usize) -> String {
+    format!("{name}_with_jacobian{}", if n == 1 { "" } else { "s" })
 }
 
 /// Entry `f` with its body, guard and claims checked, and the entries it calls.
@@ -164,6 +257,13 @@ fn entry(
         unit: sig.unit.clone(),
         claims,
         checked,
+        jacobians: sig
+            .jacobians
+            .as_ref()
+            .map(|j| j.0.clone())
+            .unwrap_or_default(),
+        implements_jacobian: None,
+        jacobian_implementations: Vec::new(),
         implements: None,
         implementation: None,
         of_table: false,

@@ -154,6 +154,52 @@ pub fn expand_with(spec: &Spec, idx: usize, layout: Layout, expr: &TExpr) -> Exp
     }
 }
 
+/// Expands entry `idx`'s function with its Jacobians (`#[jacobians(..)]`) into one graph: the
+/// outputs are the value's components, then those of `jacobian(f(..), p)` for each parameter
+/// `p` named, in order, each in storage order; with the type of each part. A Jacobian with an
+/// implementation (`#[implements_jacobian(f, p)]`) is that entry's body, which the audit proves
+/// equal to the derived one.
+pub fn expand_with_jacobians(spec: &Spec, idx: usize, layout: Layout) -> (Expanded, Vec<Type>) {
+    let e = &spec.entries[idx];
+    let local = |i: usize| TExpr {
+        ty: e.params[i].ty,
+        pos: e.pos,
+        kind: TKind::Local(i),
+    };
+    let call = TExpr {
+        ty: e.ret,
+        pos: e.pos,
+        kind: TKind::Call(idx, (0..e.params.len()).map(local).collect()),
+    };
+    let mut types = vec![e.ret];
+    let mut exprs = vec![call.clone()];
+    for &p in &e.jacobians {
+        let ty = e
+            .ret
+            .jacobian(e.params[p].ty)
+            .unwrap_or_else(|| panic!("expansion: `{}` has a Jacobian the check refuses", e.name));
+        types.push(ty);
+        let by_entry = e.jacobian_implementations.iter().find(|(q, _)| *q == p);
+        let kind = match by_entry {
+            Some(&(_, j)) => TKind::Call(j, (0..e.params.len()).map(local).collect()),
+            None => TKind::Builtin(Builtin::Jacobian, vec![call.clone(), local(p)]),
+        };
+        exprs.push(TExpr {
+            ty,
+            pos: e.pos,
+            kind,
+        });
+    }
+    let with: Vec<(usize, &TExpr)> = exprs.iter().map(|x| (idx, x)).collect();
+    let (graph, outs) = expand_many(spec, layout, &with);
+    let expanded = Expanded {
+        layout,
+        graph,
+        outputs: outs.concat(),
+    };
+    (expanded, types)
+}
+
 /// Expands several expressions into one graph over the same inputs, so that equal
 /// subexpressions of different expressions are one node: each `(idx, expr)` is evaluated in the
 /// scope of entry `idx`, and the entries take parameters of the same types (an entry and its

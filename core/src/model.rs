@@ -64,6 +64,23 @@ impl Type {
         }
     }
 
+    /// The type of `jacobian(e, p)` for `e` of this type and `p` of type `by`: a row for each
+    /// coordinate of `e`, a column for each of `p` (3 for a quaternion, whose perturbation is a
+    /// rotation vector); `None` where either cannot be differentiated.
+    pub fn jacobian(self, by: Type) -> Option<Type> {
+        let dim = |t: Type| match t {
+            Type::Scalar => Some(1),
+            Type::Vec3 | Type::Quat => Some(3),
+            _ => None,
+        };
+        Some(match (dim(self)?, dim(by)?) {
+            (3, 3) => Type::Mat3,
+            (3, _) => Type::Vec3,
+            (_, 3) => Type::Row3,
+            _ => Type::Scalar,
+        })
+    }
+
     /// Whether the type can be a parameter or result of a generated function.
     pub fn is_storable(self) -> bool {
         !matches!(self, Type::Row3)
@@ -143,6 +160,16 @@ pub struct Entry {
     /// Expressions the table says this entry equals (`#[equals(..)]`), over the parameters.
     pub claims: Vec<Claim>,
     pub checked: Option<Checked>,
+    /// `#[jacobians(..)]`: the parameters (by index) whose Jacobians the generated
+    /// `name_with_jacobians` returns beside the value, in order.
+    pub jacobians: Vec<usize>,
+    /// `#[implements_jacobian(f, p)]`: the entry `f` and parameter `p` whose Jacobian this
+    /// entry computes in `f`'s generated `f_with_jacobians` (its claim: it equals the derived
+    /// `jacobian(f(..), p)`).
+    pub implements_jacobian: Option<(usize, usize)>,
+    /// Of an entry with `#[jacobians(..)]`: the entries implementing some of its Jacobians, as
+    /// (parameter, entry).
+    pub jacobian_implementations: Vec<(usize, usize)>,
     /// Of an implementation: the public entry whose definition it implements.
     pub implements: Option<usize>,
     /// Of a public entry that has an implementation: that entry, whose body the generated

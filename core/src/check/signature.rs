@@ -25,6 +25,11 @@ pub(crate) struct Sig {
     pub checked: Option<(String, Pos, syn::Expr)>,
     /// `#[implements(name)]`: the definition this entry implements, and where it is named.
     pub implements: Option<(String, Pos)>,
+    /// `#[jacobians(..)]`: the parameters to differentiate by, and where the attribute is.
+    pub jacobians: Option<(Vec<usize>, Pos)>,
+    /// `#[implements_jacobian(f, p)]`: the entry and parameter whose Jacobian this entry
+    /// computes, and where the attribute is; its claim `jacobian(f(..), p)` is in `claims`.
+    pub implements_jacobian: Option<(String, String, Pos)>,
     pub params: Vec<Param>,
     pub ret: Type,
 }
@@ -152,6 +157,8 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
     let mut claims = Vec::new();
     let mut checked = None;
     let mut implements: Option<(String, Pos)> = None;
+    let mut jacobians: Option<(Vec<usize>, Pos)> = None;
+    let mut implements_jacobian: Option<(String, String, Pos)> = None;
     for attr in &f.attrs {
         let path = attr.path();
         let aname = path.get_ident().map(|i| i.to_string()).unwrap_or_default();
@@ -222,6 +229,55 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
                     return Err(err_at(file, attr.span(), "duplicate `#[checked]` attribute"));
                 }
             }
+            "jacobians" => {
+                let apos = Pos::of(attr.span());
+                let mut by = Vec::new();
+                if matches!(attr.meta, syn::Meta::Path(_)) {
+                    by.extend(0..params.len());
+                } else {
+                    let names = attr
+                        .parse_args_with(Punctuated::<syn::Ident, syn::Token![,]>::parse_terminated)
+                        .map_err(|e| syn_error(file, apos, &e))?;
+                    for n in names {
+                        let Some(i) = params.iter().position(|p| n == p.name) else {
+                            return Err(err_at(file, n.span(), format!("`#[jacobians]` names `{n}`, which is not a parameter")));
+                        };
+                        if by.contains(&i) {
+                            return Err(err_at(file, n.span(), format!("`#[jacobians]` names `{n}` twice")));
+                        }
+                        by.push(i);
+                    }
+                }
+                if let Some(&i) = by.iter().find(|&&i| !differentiable(params[i].ty)) {
+                    let p = &params[i];
+                    return Err(SpecError::new(file, p.pos, format!("`#[jacobians]` differentiates by Scalar, Vec3 and Quat parameters, and `{}` is a {}", p.name, p.ty.name())));
+                }
+                if by.is_empty() {
+                    return Err(SpecError::new(file, apos, "`#[jacobians]` needs a parameter to differentiate by"));
+                }
+                if jacobians.replace((by, apos)).is_some() {
+                    return Err(SpecError::new(file, apos, "duplicate `#[jacobians]` attribute"));
+                }
+            }
+            "implements_jacobian" => {
+                let apos = Pos::of(attr.span());
+                let (target, by) = attr
+                    .parse_args_with(|input: syn::parse::ParseStream| {
+                        let target: syn::Ident = input.parse()?;
+                        input.parse::<syn::Token![,]>()?;
+                        let by: syn::Ident = input.parse()?;
+                        Ok((target, by))
+                    })
+                    .map_err(|e| syn_error(file, apos, &e))?;
+                let (target, by) = (ident_name(file, &target)?, ident_name(file, &by)?);
+                // The claim the audit proves: this entry is the derived Jacobian.
+                let args: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
+                let claim = format!("jacobian({target}({}), {by})", args.join(", "));
+                claims.push(syn::parse_str(&claim).map_err(|e| syn_error(file, apos, &e))?);
+                if implements_jacobian.replace((target, by, apos)).is_some() {
+                    return Err(SpecError::new(file, apos, "duplicate `#[implements_jacobian]` attribute"));
+                }
+            }
             "implements" => {
                 let id: syn::Ident = attr
                     .parse_args()
@@ -236,7 +292,7 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
                     file,
                     attr.span(),
                     format!(
-                        "unknown attribute `{}`: expected `#[row(N)]`, `#[literal]`, `#[unit(..)]`, `#[equals(..)]`, `#[checked(name, guard)]` or `#[implements(name)]`",
+                        "unknown attribute `{}`: expected `#[row(N)]`, `#[literal]`, `#[unit(..)]`, `#[equals(..)]`, `#[checked(name, guard)]`, `#[implements(name)]`, `#[jacobians(..)]` or `#[implements_jacobian(name, parameter)]`",
                         quote::ToTokens::to_token_stream(path).to_string().replace(' ', "")
                     ),
                 ))
@@ -281,6 +337,23 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
     } else {
         EntryKind::Helper
     };
+    if let Some((_, _, apos)) = &implements_jacobian {
+        if public || literal || implements.is_some() || checked.is_some() {
+            return Err(SpecError::new(file, *apos, "`#[implements_jacobian]` makes a plain `fn`: not `pub`, `#[literal]`, `#[implements]` or `#[checked]`"));
+        }
+    }
+    if let Some((_, apos)) = &jacobians {
+        if kind != EntryKind::Public {
+            return Err(SpecError::new(
+                file,
+                *apos,
+                "`#[jacobians]` applies to `pub` entries only",
+            ));
+        }
+        if !differentiable(ret) {
+            return Err(SpecError::new(file, pos, format!("`#[jacobians]` differentiates a Scalar, Vec3 or Quat result, and `{name}` returns a {}", ret.name())));
+        }
+    }
     if checked.is_some() && kind != EntryKind::Public {
         return Err(SpecError::new(
             file,
@@ -336,7 +409,14 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
         claims,
         checked,
         implements,
+        jacobians,
+        implements_jacobian,
         params,
         ret,
     })
+}
+
+/// Whether `jacobian(.., p)` takes a parameter or result of type `t`.
+pub(crate) fn differentiable(t: Type) -> bool {
+    t.jacobian(Type::Scalar).is_some()
 }

@@ -483,13 +483,12 @@ impl<'a> Checker<'a> {
                 ),
             ));
         }
-        let dim = |t: Type| match t {
-            Type::Scalar => Some(1),
-            Type::Vec3 | Type::Quat => Some(3),
-            _ => None,
-        };
-        let (Some(rows), Some(cols)) = (dim(e.ty), dim(p.ty)) else {
-            let bad = if dim(e.ty).is_none() { &e } else { &p };
+        let Some(ty) = e.ty.jacobian(p.ty) else {
+            let bad = if e.ty.jacobian(Type::Scalar).is_none() {
+                &e
+            } else {
+                &p
+            };
             return Err(self.err(
                 bad.pos,
                 format!(
@@ -498,12 +497,6 @@ impl<'a> Checker<'a> {
                     bad.ty.name()
                 ),
             ));
-        };
-        let ty = match (rows, cols) {
-            (3, 3) => Type::Mat3,
-            (3, 1) => Type::Vec3,
-            (1, 3) => Type::Row3,
-            _ => Type::Scalar,
         };
         Ok(TExpr {
             ty,
