@@ -5,12 +5,12 @@
 use quote::quote;
 
 use quatspec_core::accuracy::Accuracy;
-use quatspec_core::expand::{expand_entry, expand_with, Expanded};
+use quatspec_core::expand::{expand_entry, expand_with, expand_with_jacobians, Expanded};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Entry, Func, Spec, Type};
 
 use crate::render::{self, negated_comparison_allow, rust_type};
-use crate::{ast, docs, lanes, plan, Function, OpCount, Scalar};
+use crate::{ast, docs, jacobians, lanes, plan, Function, OpCount, Scalar};
 
 /// `#[doc = " line"]` for each line (`///` comments).
 fn doc_attrs(lines: &[String]) -> Vec<syn::Attribute> {
@@ -47,6 +47,8 @@ pub fn generate_function(
 pub(crate) struct EntryGraphs {
     pub(crate) body: Expanded,
     pub(crate) guard: Option<Expanded>,
+    /// With `#[jacobians(..)]`: the value and its Jacobians, with the type of each.
+    pub(crate) jacobians: Option<(Expanded, Vec<Type>)>,
 }
 
 impl EntryGraphs {
@@ -58,6 +60,7 @@ impl EntryGraphs {
                 .checked
                 .as_ref()
                 .map(|c| expand_with(spec, idx, layout, &c.guard)),
+            jacobians: (!e.jacobians.is_empty()).then(|| expand_with_jacobians(spec, idx, layout)),
         }
     }
 }
@@ -140,6 +143,9 @@ pub(crate) fn function_from(
             funcs: guard.funcs(),
         });
     }
+    if let Some((x, types)) = &graphs.jacobians {
+        out.push(jacobians::function(spec, e, x, types, layout, scalar));
+    }
     out
 }
 
@@ -194,7 +200,12 @@ fn by_registers(
 }
 
 /// `pub fn name(params..) -> ret` for the parameters of entry `e`.
-fn signature<'a>(e: &Entry, name: &'a str, ret: syn::Type, scalar: Scalar) -> ast::Signature<'a> {
+pub(crate) fn signature<'a>(
+    e: &Entry,
+    name: &'a str,
+    ret: syn::Type,
+    scalar: Scalar,
+) -> ast::Signature<'a> {
     ast::Signature {
         public: true,
         name,
@@ -209,7 +220,7 @@ fn signature<'a>(e: &Entry, name: &'a str, ret: syn::Type, scalar: Scalar) -> as
 
 /// The public function `sig` with the rustdoc lines `doc` and the body `stmts`, computing
 /// `plan`: `#[inline]`, and the allowance of a negated comparison where the plan has one.
-fn item(
+pub(crate) fn item(
     doc: &[String],
     plan: &plan::Plan,
     sig: ast::Signature,

@@ -14,6 +14,7 @@ pub mod ast;
 pub mod batch;
 pub mod docs;
 mod function;
+mod jacobians;
 pub mod lanes;
 mod math;
 mod module;

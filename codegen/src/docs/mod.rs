@@ -26,7 +26,7 @@ pub use audit::read_audit;
 pub use conventions::conventions;
 pub use crate_doc::crate_doc;
 pub use rustdoc::legend;
-pub(crate) use rustdoc::{checked_doc, function_doc, Target, TABLE_MODULE};
+pub(crate) use rustdoc::{checked_doc, function_doc, jacobians_doc, Target, TABLE_MODULE};
 
 /// The command that regenerates the committed `CONVENTIONS.md`.
 pub const DOC_COMMAND: &str =

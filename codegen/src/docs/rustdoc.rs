@@ -158,6 +158,84 @@ pub(crate) fn checked_doc(e: &Entry, c: &Checked, ops: OpCount, target: Target) 
     lines
 }
 
+/// The rustdoc lines of entry `e`'s function with its Jacobians (`#[jacobians(..)]`) in
+/// `layout`, whose code takes `ops`: what it returns, the convention, the unit assumptions of
+/// the entry and of the closed forms it computes, and how each Jacobian is obtained.
+pub(crate) fn jacobians_doc(spec: &Spec, e: &Entry, ops: OpCount, layout: Layout) -> Vec<String> {
+    let args: Vec<&str> = e.params.iter().map(|p| p.name.as_str()).collect();
+    let by: Vec<String> = e
+        .jacobians
+        .iter()
+        .map(|&i| format!("∂/∂{}", e.params[i].name))
+        .collect();
+    let first = format!(
+        "`{}({})` with its Jacobians {}.",
+        e.name,
+        args.join(", "),
+        by.join(", ")
+    );
+    let first = match row_label(e) {
+        Some(label) => format!("{label}: {first}"),
+        None => first,
+    };
+    let mut lines = vec![escape_doc(&[first]).concat(), String::new()];
+    let closed: Vec<(usize, &Entry)> = e
+        .jacobian_implementations
+        .iter()
+        .map(|&(p, j)| (p, &spec.entries[j]))
+        .collect();
+    let mut unit: Vec<usize> = e.unit.clone();
+    for (_, c) in &closed {
+        unit.extend(c.unit.iter().filter(|u| !e.unit.contains(u)));
+    }
+    unit.sort_unstable();
+    unit.dedup();
+    if !unit.is_empty() {
+        let names: Vec<String> = unit
+            .iter()
+            .map(|&i| format!("`{}`", e.params[i].name))
+            .collect();
+        lines.push(format!("Assumes unit {}.", names.join(", ")));
+        lines.push(String::new());
+    }
+    lines.extend([
+        "Each Jacobian J is in the right (local) perturbation: a quaternion argument q moves to"
+            .to_string(),
+        "q ⊗ exp(δ/2), a quaternion result y is compared as y' ⊖ y = to_rotation_vector(y* ⊗ y'),"
+            .to_string(),
+        "vectors and scalars in ordinary coordinates, so that f(x ⊕ δ) ⊖ f(x) = J δ + O(|δ|²)."
+            .to_string(),
+        "A 3x3 Jacobian is row-major, a row for each coordinate of the result; by a scalar it is"
+            .to_string(),
+        "a column (CONVENTIONS.md, \"Jacobians\").".to_string(),
+        String::new(),
+    ]);
+    for &p in &e.jacobians {
+        let name = &e.params[p].name;
+        match closed.iter().find(|(q, _)| *q == p) {
+            Some((_, c)) => {
+                let text: Vec<String> = c.doc.iter().map(|l| l.to_string()).collect();
+                lines.push(format!(
+                    "∂/∂{name} is `{}`, a closed form that the audit proves equal to the derived \
+                     Jacobian: {}",
+                    c.name,
+                    escape_doc(&[text.join(" ")]).concat()
+                ));
+            }
+            None => lines.push(format!(
+                "∂/∂{name} is derived from the spec: forward differentiation of the expanded \
+                 `{}`, each branch arm by arm, so that a series arm gives the series' derivative.",
+                e.name
+            )),
+        }
+        lines.push(String::new());
+    }
+    lines.push(layout_doc(layout));
+    lines.push(String::new());
+    lines.push(format!("Operations: {ops}."));
+    lines
+}
+
 /// The doc of each module's `table` module, by line.
 pub(crate) const TABLE_MODULE: [&str; 3] = [
     "The table's formulas exactly as written, for the audit: they fail where the table",

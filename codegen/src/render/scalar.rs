@@ -87,6 +87,18 @@ pub fn parts(plan: &Plan, scalar: Scalar) -> (Vec<syn::Stmt>, Vec<Expr>) {
     (stmts, values)
 }
 
+/// The statements and the value of a plan of several results, one after another in its
+/// outputs: the tuple of them, each of its type in `types` (a function with its Jacobians).
+pub fn results(plan: &Plan, types: &[Type], scalar: Scalar) -> (Vec<syn::Stmt>, Expr) {
+    let (stmts, values) = parts(plan, scalar);
+    let mut rest = values.into_iter();
+    let parts = types
+        .iter()
+        .map(|t| result_expr(*t, rest.by_ref().take(t.components()).collect()))
+        .collect();
+    (stmts, ast::tuple(parts))
+}
+
 /// A constant of the plan (a literal, or a constant of the scalar type) as the scalar code
 /// writes it.
 pub fn constant(e: &PExpr, scalar: Scalar) -> Expr {
