@@ -4,7 +4,7 @@
 //! public function `name`.
 
 use quatspec_core::expand::{expand_body, expand_entry, expand_many, expand_with};
-use quatspec_core::model::{Claim, EntryKind, TExpr};
+use quatspec_core::model::{Builtin, Claim, EntryKind, TExpr, TKind};
 use quatspec_core::{Layout, Spec};
 
 use crate::cases::param_kinds;
@@ -44,6 +44,40 @@ fn claim_checks(spec: &Spec, idx: usize, claim: &Claim, opts: &Options, out: &mu
             (idx, &claim.expr),
         ];
         let exact = exact_check(spec, idx, layout, sides, table, &text);
+        // A closed form of a Jacobian implements the derived one, which is 0/0 where the
+        // function's own formula is (slerp's acos at q₂ = ±q₁): it is checked as an
+        // implementation is, equal where the derived Jacobian is finite, and finite wherever
+        // that one is.
+        let of_jacobian = e.implements_jacobian.is_some()
+            && matches!(claim.expr.kind, TKind::Builtin(Builtin::Jacobian, _));
+        if of_jacobian {
+            out.extend(exact);
+            for (l, r, mode, what) in [
+                (
+                    &rhs,
+                    &lhs,
+                    Mode::ValuesWhereLhsFinite,
+                    "where the derived one is finite",
+                ),
+                (
+                    &lhs,
+                    &rhs,
+                    Mode::LhsFiniteWhereRhsFinite,
+                    "and is finite wherever it is",
+                ),
+            ] {
+                let comparison = Comparison {
+                    spec,
+                    idx,
+                    layout,
+                    lhs: l,
+                    rhs: r,
+                    mode,
+                };
+                out.push(comparison.check(table, format!("{text} {what}"), opts));
+            }
+            continue;
+        }
         let numeric = Comparison {
             spec,
             idx,
