@@ -33,6 +33,10 @@ pub fn check(file: &str, source: &str, items: &[syn::ItemFn]) -> Result<Spec> {
             entries[i].implements_jacobian = Some((d, p));
             entries[d].jacobian_implementations.push((p, i));
         }
+        if let Some((target, pos)) = &s.jacobians_value {
+            let d = value_target(file, &sigs, s, target, *pos)?;
+            entries[d].jacobians_value = Some(i);
+        }
     }
     // A call of an entry expands its implementation: the cycles are those of the calls and of
     // each definition with its implementation; sizes and depths are those of what is inlined.
@@ -109,8 +113,51 @@ fn signatures(file: &str, items: &[syn::ItemFn]) -> Result<Vec<Sig>> {
         if let Some((target, by, pos)) = &s.implements_jacobian {
             jacobian_target(file, &sigs, s, target, by, *pos)?;
         }
+        if let Some((target, pos)) = &s.jacobians_value {
+            value_target(file, &sigs, s, target, *pos)?;
+        }
     }
     Ok(sigs)
+}
+
+/// The entry that `#[jacobians_value(target)]` on `s` names: a public entry with
+/// `#[jacobians(..)]`, of `s`'s signature, whose value no other entry gives.
+fn value_target(file: &str, sigs: &[Sig], s: &Sig, target: &str, pos: Pos) -> Result<usize> {
+    let err = |msg: String| Err(SpecError::new(file, pos, msg));
+    let Some(d) = sigs.iter().position(|o| o.name == target) else {
+        return err(format!(
+            "`{}` gives the value of `{target}`, which is not an entry",
+            s.name
+        ));
+    };
+    let def = &sigs[d];
+    if def.jacobians.is_none() {
+        return err(format!(
+            "`{target}` has no `#[jacobians(..)]`: no generated function would use `{}`",
+            s.name
+        ));
+    }
+    let same = def.params.len() == s.params.len()
+        && def
+            .params
+            .iter()
+            .zip(&s.params)
+            .all(|(a, b)| a.name == b.name && a.ty == b.ty);
+    if !same || def.ret != s.ret {
+        return err(format!(
+            "`{}` must take the parameters and return the type of `{target}`",
+            s.name
+        ));
+    }
+    if sigs
+        .iter()
+        .any(|o| o.name != s.name && o.jacobians_value.as_ref().is_some_and(|(t, _)| t == target))
+    {
+        return err(format!(
+            "the value of `{target}_with_jacobians` has two entries"
+        ));
+    }
+    Ok(d)
 }
 
 /// The entry and parameter index that `#[implements_jacobian(target, by)]` on `s` names: a
@@ -264,6 +311,7 @@ fn entry(
             .unwrap_or_default(),
         implements_jacobian: None,
         jacobian_implementations: Vec::new(),
+        jacobians_value: None,
         implements: None,
         implementation: None,
         of_table: false,

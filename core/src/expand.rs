@@ -158,7 +158,8 @@ pub fn expand_with(spec: &Spec, idx: usize, layout: Layout, expr: &TExpr) -> Exp
 /// outputs are the value's components, then those of `jacobian(f(..), p)` for each parameter
 /// `p` named, in order, each in storage order; with the type of each part. A Jacobian with an
 /// implementation (`#[implements_jacobian(f, p)]`) is that entry's body, which the audit proves
-/// equal to the derived one.
+/// equal to the derived one, and so is the value where an entry gives it
+/// (`#[jacobians_value(f)]`).
 pub fn expand_with_jacobians(spec: &Spec, idx: usize, layout: Layout) -> (Expanded, Vec<Type>) {
     let e = &spec.entries[idx];
     let local = |i: usize| TExpr {
@@ -172,7 +173,15 @@ pub fn expand_with_jacobians(spec: &Spec, idx: usize, layout: Layout) -> (Expand
         kind: TKind::Call(idx, (0..e.params.len()).map(local).collect()),
     };
     let mut types = vec![e.ret];
-    let mut exprs = vec![call.clone()];
+    let value = match e.jacobians_value {
+        Some(v) => TExpr {
+            ty: e.ret,
+            pos: e.pos,
+            kind: TKind::Call(v, (0..e.params.len()).map(local).collect()),
+        },
+        None => call.clone(),
+    };
+    let mut exprs = vec![value];
     for &p in &e.jacobians {
         let ty = e
             .ret

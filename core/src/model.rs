@@ -170,6 +170,9 @@ pub struct Entry {
     /// Of an entry with `#[jacobians(..)]`: the entries implementing some of its Jacobians, as
     /// (parameter, entry).
     pub jacobian_implementations: Vec<(usize, usize)>,
+    /// Of an entry with `#[jacobians(..)]`: the entry whose body `name_with_jacobians` returns
+    /// as the value (`#[jacobians_value(name)]`), where it is not the entry's own.
+    pub jacobians_value: Option<usize>,
     /// Of an implementation: the public entry whose definition it implements.
     pub implements: Option<usize>,
     /// Of a public entry that has an implementation: that entry, whose body the generated

@@ -30,6 +30,9 @@ pub(crate) struct Sig {
     /// `#[implements_jacobian(f, p)]`: the entry and parameter whose Jacobian this entry
     /// computes, and where the attribute is; its claim `jacobian(f(..), p)` is in `claims`.
     pub implements_jacobian: Option<(String, String, Pos)>,
+    /// `#[jacobians_value(f)]`: the entry whose `f_with_jacobians` returns this entry's value
+    /// (its claim `f(..)` is in `claims`), and where the attribute is.
+    pub jacobians_value: Option<(String, Pos)>,
     pub params: Vec<Param>,
     pub ret: Type,
 }
@@ -159,6 +162,7 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
     let mut implements: Option<(String, Pos)> = None;
     let mut jacobians: Option<(Vec<usize>, Pos)> = None;
     let mut implements_jacobian: Option<(String, String, Pos)> = None;
+    let mut jacobians_value: Option<(String, Pos)> = None;
     for attr in &f.attrs {
         let path = attr.path();
         let aname = path.get_ident().map(|i| i.to_string()).unwrap_or_default();
@@ -278,6 +282,18 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
                     return Err(SpecError::new(file, apos, "duplicate `#[implements_jacobian]` attribute"));
                 }
             }
+            "jacobians_value" => {
+                let apos = Pos::of(attr.span());
+                let id: syn::Ident = attr.parse_args().map_err(|e| syn_error(file, apos, &e))?;
+                let target = ident_name(file, &id)?;
+                // The claim the audit proves: this entry is the function's value.
+                let args: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
+                let claim = format!("{target}({})", args.join(", "));
+                claims.push(syn::parse_str(&claim).map_err(|e| syn_error(file, apos, &e))?);
+                if jacobians_value.replace((target, apos)).is_some() {
+                    return Err(SpecError::new(file, apos, "duplicate `#[jacobians_value]` attribute"));
+                }
+            }
             "implements" => {
                 let id: syn::Ident = attr
                     .parse_args()
@@ -292,7 +308,7 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
                     file,
                     attr.span(),
                     format!(
-                        "unknown attribute `{}`: expected `#[row(N)]`, `#[literal]`, `#[unit(..)]`, `#[equals(..)]`, `#[checked(name, guard)]`, `#[implements(name)]`, `#[jacobians(..)]` or `#[implements_jacobian(name, parameter)]`",
+                        "unknown attribute `{}`: expected `#[row(N)]`, `#[literal]`, `#[unit(..)]`, `#[equals(..)]`, `#[checked(name, guard)]`, `#[implements(name)]`, `#[jacobians(..)]`, `#[implements_jacobian(name, parameter)]` or `#[jacobians_value(name)]`",
                         quote::ToTokens::to_token_stream(path).to_string().replace(' ', "")
                     ),
                 ))
@@ -337,9 +353,13 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
     } else {
         EntryKind::Helper
     };
-    if let Some((_, _, apos)) = &implements_jacobian {
+    let closed = implements_jacobian
+        .as_ref()
+        .map(|j| j.2)
+        .or(jacobians_value.as_ref().map(|j| j.1));
+    if let Some(apos) = &closed {
         if public || literal || implements.is_some() || checked.is_some() {
-            return Err(SpecError::new(file, *apos, "`#[implements_jacobian]` makes a plain `fn`: not `pub`, `#[literal]`, `#[implements]` or `#[checked]`"));
+            return Err(SpecError::new(file, *apos, "`#[implements_jacobian]` and `#[jacobians_value]` make a plain `fn`: not `pub`, `#[literal]`, `#[implements]` or `#[checked]`"));
         }
     }
     if let Some((_, apos)) = &jacobians {
@@ -411,6 +431,7 @@ pub(crate) fn signature(file: &str, f: &syn::ItemFn) -> Result<Sig> {
         implements,
         jacobians,
         implements_jacobian,
+        jacobians_value,
         params,
         ret,
     })
