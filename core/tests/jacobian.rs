@@ -213,6 +213,7 @@ fn unit_result(layout: Layout, ret: Type, y: &[f64]) -> bool {
 fn every_jacobian_agrees_with_central_differences_on_the_manifold() {
     let (spec, made) = spec_with_jacobians();
     let mut checked = Vec::new();
+    let mut at_minus_one = Vec::new();
     for layout in Layout::ALL {
         for (j, name, p) in &made {
             let e = spec.entry(name).unwrap();
@@ -222,16 +223,35 @@ fn every_jacobian_agrees_with_central_differences_on_the_manifold() {
             let types: Vec<Type> = e.params.iter().map(|p| p.ty).collect();
             let mut rng = Rng(7 + *p as u64);
             let mut points = 0;
-            for _ in 0..40 {
-                let args: Vec<Vec<f64>> = types.iter().map(|t| arg(layout, *t, &mut rng)).collect();
+            for k in 0..40 {
+                let mut args: Vec<Vec<f64>> =
+                    types.iter().map(|t| arg(layout, *t, &mut rng)).collect();
+                // The identity and its negation first, where arms for v = 0 are taken.
+                if k < 2 {
+                    let one = if k == 0 { 1.0 } else { -1.0 };
+                    for (a, t) in args.iter_mut().zip(&types) {
+                        if *t == Type::Quat {
+                            *a = store(layout, [one, 0.0, 0.0, 0.0]);
+                        }
+                    }
+                }
                 let y = f(&args);
                 if !y.iter().all(|x| x.is_finite()) || !unit_result(layout, e.ret, &y) {
                     continue;
                 }
                 let jac = eval(&jx.graph, &jx.outputs, &args);
+                // At the identity the derived Jacobians of the forms that divide by ‖v‖ (pow's
+                // direction, slerp's acos) are 0/0: the generated functions take closed forms
+                // there. A finite one must be right.
+                if k < 2 && !jac.iter().all(|x| x.is_finite()) {
+                    continue;
+                }
                 check(layout, &f, e.ret, &types, *p, &args, &jac)
                     .unwrap_or_else(|m| panic!("{j} ({layout:?}) at {args:?}: {m}"));
                 points += 1;
+                if k == 1 {
+                    at_minus_one.push(j.clone());
+                }
             }
             if points > 0 {
                 checked.push(j.clone());
@@ -259,6 +279,14 @@ fn every_jacobian_agrees_with_central_differences_on_the_manifold() {
             2,
             "{j} was not checked in both layouts"
         );
+    }
+    // The arm of to_rotation_vector at v = 0 is differentiated too: at q = -1 it is +1.
+    for j in [
+        "jacobian_of_to_rotation_vector_q",
+        "jacobian_of_mul_a",
+        "jacobian_of_rotate_q",
+    ] {
+        assert!(at_minus_one.contains(&j.to_string()), "{j} at -1");
     }
     println!("checked {} jacobians: {checked:?}", checked.len());
 }
