@@ -232,7 +232,8 @@ pub(crate) fn item(
     ast::item_fn(attrs, sig, stmts)
 }
 
-/// The operation counts of entry `idx`'s function and of its checked variant, if it has one:
+/// The operation counts of entry `idx`'s function, of its checked variant and of its function
+/// with Jacobians, where it has them:
 /// from their plans, without writing their code. Like [`generate_function`], it recurses as
 /// deep as the spec nests.
 pub fn op_counts(
@@ -247,6 +248,10 @@ pub fn op_counts(
     let mut out = vec![(e.name.clone(), ops(&graphs.body))];
     if let (Some(c), Some(g)) = (&e.checked, &graphs.guard) {
         out.push((c.name.clone(), ops(g)));
+    }
+    if let Some((x, _)) = &graphs.jacobians {
+        let name = quatspec_core::check::jacobians_name(&e.name, e.jacobians.len());
+        out.push((name, ops(x)));
     }
     out
 }

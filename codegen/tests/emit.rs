@@ -166,7 +166,8 @@ fn every_layout_and_scalar_compiles_alone() {
                 )),
                 "{header}"
             );
-            // Every public function and checked variant, each with its rustdoc; no table.
+            // Every public function, checked variant and function with Jacobians, each with
+            // its rustdoc; no table.
             let fns = public_functions(&src);
             for e in &spec.entries {
                 if e.kind == quatspec_core::EntryKind::Public {
@@ -174,12 +175,16 @@ fn every_layout_and_scalar_compiles_alone() {
                     if let Some(c) = &e.checked {
                         assert!(fns.contains(&c.name), "{layout} {scalar}: no {}", c.name);
                     }
+                    if !e.jacobians.is_empty() {
+                        let j = quatspec_core::check::jacobians_name(&e.name, e.jacobians.len());
+                        assert!(fns.contains(&j), "{layout} {scalar}: no {j}");
+                    }
                 }
             }
             assert!(!src.contains("mod table"));
             assert!(!src.contains("libm"));
-            // One line of operations for each function, and one for each checked variant's
-            // guard.
+            // One line of operations for each function and function with Jacobians, and one
+            // for each checked variant's guard.
             let public = spec
                 .entries
                 .iter()
@@ -187,7 +192,8 @@ fn every_layout_and_scalar_compiles_alone() {
             let ops = src.lines().filter(|l| l.starts_with("/// Operations: "));
             let (guards, functions): (Vec<&str>, Vec<&str>) =
                 ops.partition(|l| l.contains(" for the guard, then those of `"));
-            assert_eq!(functions.len(), public.clone().count());
+            let with_jacobians = public.clone().filter(|e| !e.jacobians.is_empty()).count();
+            assert_eq!(functions.len(), public.clone().count() + with_jacobians);
             assert_eq!(guards.len(), public.filter(|e| e.checked.is_some()).count());
             compile(&dir, &file, "lib");
         }

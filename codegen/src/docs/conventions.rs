@@ -41,6 +41,7 @@ fn conventions_here(spec: &Spec, audit: Option<&Report>) -> String {
     };
     d.header();
     d.conventions();
+    d.jacobians();
     d.notation();
     d.layouts();
     for layout in Layout::ALL {
@@ -166,6 +167,85 @@ impl Doc<'_> {
                 }
             }
             self.line(&item);
+        }
+        self.blank();
+    }
+
+    /// The perturbation convention of the `_with_jacobians` functions, the conversion to the
+    /// left one, a worked example and the operation counts.
+    fn jacobians(&mut self) {
+        let spec = self.spec;
+        let with: Vec<usize> = (0..spec.entries.len())
+            .filter(|&i| !spec.entries[i].jacobians.is_empty())
+            .collect();
+        if with.is_empty() {
+            return;
+        }
+        self.line("## Jacobians");
+        self.blank();
+        self.line(
+            "An entry with `#[jacobians(p, ..)]` also gives `name_with_jacobians` (`name_with_jacobian` \
+             for one parameter): the value and, for each parameter named, the Jacobian, in the \
+             right (local) perturbation of manif and of SymForce's retract:",
+        );
+        self.blank();
+        self.line(
+            "- a quaternion argument q moves to q ⊕ δ = q ⊗ exp(δ/2) = `mul(q, from_rotation_vector(δ))`, \
+             δ a 3-vector;",
+        );
+        self.line(
+            "- a quaternion result y is compared as y' ⊖ y = `to_rotation_vector(mul(unit_inverse(y), y'))`;",
+        );
+        self.line("- vectors and scalars use their coordinates;");
+        self.line(
+            "- the Jacobian J of f satisfies f(x ⊕ δ) ⊖ f(x) = J δ + O(‖δ‖²). It is row-major, \
+             a row for each coordinate of the result and a column for each of the argument: a \
+             3x3 matrix, or a 3-vector by a scalar argument (`slerp_shortest`'s λ).",
+        );
+        self.blank();
+        self.line(
+            "Unit quaternion arguments are assumed. The generator derives each Jacobian from the \
+             spec (`jacobian(f(..), p)`: forward differentiation of the expanded graph, every \
+             branch arm by arm, then the chain rule through the perturbations); where the spec \
+             gives a closed form (`#[implements_jacobian(f, p)]`), the function computes that, and \
+             the audit proves it equal to the derived Jacobian on the unit sphere where both are \
+             polynomial and tests it numerically elsewhere (the row's claims below).",
+        );
+        self.blank();
+        self.line(
+            "**The left (global) perturbation**, exp(δ/2) ⊗ q, is the right one conjugated by the \
+             rotation: q ⊗ exp(δ/2) = exp(R(q)δ/2) ⊗ q. So for f from x to y, \
+             J_left = R(y) J_right R(x)ᵀ, where R(y) is left out when y is a vector or scalar, and \
+             R(x)ᵀ when x is: for `rotate`, ∂/∂q in the left perturbation is -R(q)[p×]R(q)ᵀ = \
+             -[y×], and ∂/∂p stays R(q).",
+        );
+        self.blank();
+        if let Some(example) = evaluate::rotate_jacobians(spec) {
+            self.line(&example);
+            self.blank();
+        }
+        self.line(
+            "| function | operations (`f64`; `sv`, `vs`) | at most | SymForce's generated Rot3 |",
+        );
+        self.line("|---|---|---|---|");
+        for i in with {
+            let name = quatspec_core::check::jacobians_name(
+                &spec.entries[i].name,
+                spec.entries[i].jacobians.len(),
+            );
+            let ops = self
+                .ops(i)
+                .into_iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, o)| o)
+                .unwrap_or_default();
+            let (bar, symforce) = match name.as_str() {
+                "mul_with_jacobians" => ("60", "ComposeWithJacobians: 300"),
+                "unit_inverse_with_jacobian" => ("30", "InverseWithJacobian: 39"),
+                "rotate_with_jacobians" => ("70", ""),
+                _ => ("", ""),
+            };
+            self.line(&format!("| `{name}` | {ops} | {bar} | {symforce} |"));
         }
         self.blank();
     }

@@ -1,8 +1,9 @@
 //! The numeric examples of the conventions: spec entries evaluated on chosen inputs (the basis
-//! products of `mul`, a quarter turn by `rotate` and `to_rotation_matrix`).
+//! products of `mul`, a quarter turn by `rotate` and `to_rotation_matrix`, and the Jacobians of
+//! `rotate` there).
 
 use quatspec_core::eval::eval;
-use quatspec_core::expand::expand_entry;
+use quatspec_core::expand::{expand_entry, expand_with_jacobians};
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Spec, Type};
 
@@ -135,5 +136,68 @@ pub(super) fn quarter_turn_matrix(spec: &Spec) -> Option<String> {
             "\\mathbf{{R}}(q) = \\begin{{bmatrix}} {} \\end{{bmatrix}}",
             rows.join(" \\\\ ")
         ))
+    ))
+}
+
+fn matrix(xs: &[f64]) -> String {
+    let rows: Vec<String> = xs
+        .chunks(3)
+        .map(|row| {
+            row.iter()
+                .map(|x| short(*x))
+                .collect::<Vec<_>>()
+                .join(" & ")
+        })
+        .collect();
+    format!(
+        "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
+        rows.join(" \\\\ ")
+    )
+}
+
+/// The worked example of the Jacobians: `rotate_with_jacobians` of the x axis by the quarter
+/// turn about `z`, and the first-order check of its Jacobian by `q` with δ = 10⁻³ about `z`,
+/// where `q ⊕ δ = mul(q, from_rotation_vector(δ))`: all evaluated from the spec.
+pub(super) fn rotate_jacobians(spec: &Spec) -> Option<String> {
+    let i = spec.index_of("rotate")?;
+    let e = &spec.entries[i];
+    if e.jacobians != [0, 1] || e.params.iter().map(|p| p.ty).ne([Type::Quat, Type::Vec3]) {
+        return None;
+    }
+    let q = quarter_turn();
+    let p = vec![1.0, 0.0, 0.0];
+    let (x, _) = expand_with_jacobians(spec, i, Layout::Sv);
+    let out = eval(&x.graph, &x.outputs, &[q.clone(), p.clone()]);
+    let (y, jq, jp) = (&out[0..3], &out[3..12], &out[12..21]);
+    let d = [0.0, 0.0, 1e-3];
+    let step = run(spec, "from_rotation_vector", Type::Quat, &[d.to_vec()])?;
+    let moved = run(spec, "mul", Type::Quat, &[q.clone(), step])?;
+    let y1 = run(spec, "rotate", Type::Vec3, &[moved, p.clone()])?;
+    let diff: Vec<f64> = y1.iter().zip(y).map(|(a, b)| a - b).collect();
+    let jd: Vec<f64> = (0..3)
+        .map(|r| (0..3).map(|c| jq[3 * r + c] * d[c]).sum())
+        .collect();
+    let exact = |xs: &[f64]| {
+        let parts: Vec<String> = xs.iter().map(|x| format!("{x:.9}")).collect();
+        format!(
+            "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+            parts.join(" \\\\ ")
+        )
+    };
+    Some(format!(
+        "Evaluated from the spec: `rotate_with_jacobians(q, p)` for the quarter turn {} and {} \
+         (`sv` order) gives {}, {} and {}. Moving q by δ = (0, 0, 10⁻³), a further thousandth of \
+         a radian about `z`, moves the result by {}, and the Jacobian predicts {}: they agree to \
+         first order, the difference being of order ‖δ‖².",
+        m(&format!("q = {}", column(&q))),
+        m(&format!("\\mathbf{{p}} = {}", column(&p))),
+        m(&format!("\\mathbf{{y}} = {}", column(y))),
+        m(&format!("\\mathbf{{J}}_q = {}", matrix(jq))),
+        m(&format!("\\mathbf{{J}}_p = {}", matrix(jp))),
+        m(&format!(
+            "\\mathbf{{y}}(q \\oplus \\delta) - \\mathbf{{y}} = {}",
+            exact(&diff)
+        )),
+        m(&format!("\\mathbf{{J}}_q \\delta = {}", exact(&jd))),
     ))
 }

@@ -210,6 +210,15 @@ pub(crate) fn jacobians_doc(spec: &Spec, e: &Entry, ops: OpCount, layout: Layout
         "a column (CONVENTIONS.md, \"Jacobians\").".to_string(),
         String::new(),
     ]);
+    if let Some(v) = e.jacobians_value.map(|v| &spec.entries[v]) {
+        lines.push(format!(
+            "The value is `{}`, which the audit proves equal to `{}`: {}",
+            v.name,
+            e.name,
+            escape_doc(&[v.doc.join(" ")]).concat()
+        ));
+        lines.push(String::new());
+    }
     for &p in &e.jacobians {
         let name = &e.params[p].name;
         match closed.iter().find(|(q, _)| *q == p) {
