@@ -3,7 +3,8 @@
 
 use std::collections::HashMap;
 
-use quatspec_core::expand::expand_entry;
+use quatspec_core::check::jacobians_name;
+use quatspec_core::expand::{expand_entry, expand_with_jacobians, Expanded};
 use quatspec_core::graph::{Graph, Id, Node};
 use quatspec_core::model::EntryKind;
 use quatspec_core::{Layout, Spec, Type};
@@ -21,51 +22,80 @@ pub fn layout_proofs(spec: &Spec) -> Vec<Check> {
         }
         let sv = expand_entry(spec, idx, Layout::Sv);
         let vs = expand_entry(spec, idx, Layout::Vs);
-        // Output k of sv holds the component that vs stores at `perm[k]`.
-        let n = sv.outputs.len();
-        let perm: Vec<usize> = match e.ret {
-            Type::Quat => (0..4).map(|i| Layout::Vs.storage_of(i)).collect(),
-            Type::Mat4 => (0..16)
-                .map(|k| Layout::Vs.storage_of(k / 4) * 4 + Layout::Vs.storage_of(k % 4))
-                .collect(),
-            _ => (0..n).collect(),
-        };
-        let params = param_kinds(e);
-        let mut memo = HashMap::new();
-        let same = n == vs.outputs.len()
-            && (0..n).all(|k| {
-                same_up_to_layout(
-                    &sv.graph,
-                    sv.outputs[k],
-                    &vs.graph,
-                    vs.outputs[perm[k]],
-                    &params,
-                    &mut memo,
-                )
-            });
-        out.push(Check {
-            row: e.row.unwrap_or(0),
-            layout: Layout::Vs,
-            name: e.name.clone(),
-            scalar: Scalar::Exact,
-            subject: Subject::Spec,
-            accuracy: false,
-            claim: format!(
-                "the vs expansion of {} is the sv expansion with indices permuted",
-                e.name
-            ),
-            status: if same { Status::Proved } else { Status::Failed },
-            cases: 1,
-            undefined: 0,
-            failures: usize::from(!same),
-            max_error: 0.0,
-            tolerance: 0.0,
-            counterexample: None,
-            holds_when: None,
-            missing: Vec::new(),
-        });
+        let perm = storage_perm(e.ret, sv.outputs.len());
+        out.push(proof(spec, idx, &e.name, &sv, &vs, &perm));
+        // The function with Jacobians: the value permuted as above, the Jacobians (in the
+        // coordinates of rotation vectors, vectors and scalars) in place.
+        if !e.jacobians.is_empty() {
+            let (sv, types) = expand_with_jacobians(spec, idx, Layout::Sv);
+            let (vs, _) = expand_with_jacobians(spec, idx, Layout::Vs);
+            let mut perm = storage_perm(e.ret, e.ret.components());
+            for t in &types[1..] {
+                let at = perm.len();
+                perm.extend(at..at + t.components());
+            }
+            let name = jacobians_name(&e.name, e.jacobians.len());
+            out.push(proof(spec, idx, &name, &sv, &vs, &perm));
+        }
     }
     out
+}
+
+/// For a result of type `ty` with `n` components: output k of sv holds the component that vs
+/// stores at `perm[k]`.
+fn storage_perm(ty: Type, n: usize) -> Vec<usize> {
+    match ty {
+        Type::Quat => (0..4).map(|i| Layout::Vs.storage_of(i)).collect(),
+        Type::Mat4 => (0..16)
+            .map(|k| Layout::Vs.storage_of(k / 4) * 4 + Layout::Vs.storage_of(k % 4))
+            .collect(),
+        _ => (0..n).collect(),
+    }
+}
+
+/// The check that `vs`, the expansion of function `name` of entry `idx`, is `sv` with inputs
+/// matched and outputs permuted by `perm`.
+fn proof(
+    spec: &Spec,
+    idx: usize,
+    name: &str,
+    sv: &Expanded,
+    vs: &Expanded,
+    perm: &[usize],
+) -> Check {
+    let e = &spec.entries[idx];
+    let n = sv.outputs.len();
+    let params = param_kinds(e);
+    let mut memo = HashMap::new();
+    let same = n == vs.outputs.len()
+        && (0..n).all(|k| {
+            same_up_to_layout(
+                &sv.graph,
+                sv.outputs[k],
+                &vs.graph,
+                vs.outputs[perm[k]],
+                &params,
+                &mut memo,
+            )
+        });
+    Check {
+        row: e.row.unwrap_or(0),
+        layout: Layout::Vs,
+        name: name.to_string(),
+        scalar: Scalar::Exact,
+        subject: Subject::Spec,
+        accuracy: false,
+        claim: format!("the vs expansion of {name} is the sv expansion with indices permuted"),
+        status: if same { Status::Proved } else { Status::Failed },
+        cases: 1,
+        undefined: 0,
+        failures: usize::from(!same),
+        max_error: 0.0,
+        tolerance: 0.0,
+        counterexample: None,
+        holds_when: None,
+        missing: Vec::new(),
+    }
 }
 
 /// Whether two nodes of the `sv` and `vs` expansions are the same expression once inputs are
@@ -191,5 +221,26 @@ mod tests {
         assert!(same(&eps, &build(TypeConst::Eps, true)));
         assert!(!same(&eps, &build(TypeConst::MinPositive, true)));
         assert!(!same(&eps, &build(TypeConst::Eps, false)));
+    }
+
+    /// The proof of `mul_with_jacobians` holds with its value permuted and its Jacobians in
+    /// place, and fails with a Jacobian transposed.
+    #[test]
+    fn the_jacobians_are_proved_in_place() {
+        let spec = quatspec_core::project_spec().unwrap_or_else(|e| panic!("{e}"));
+        let idx = spec.index_of("mul").unwrap_or_else(|| panic!("no mul"));
+        let (sv, _) = expand_with_jacobians(&spec, idx, Layout::Sv);
+        let (vs, _) = expand_with_jacobians(&spec, idx, Layout::Vs);
+        let mut perm = storage_perm(Type::Quat, 4);
+        perm.extend(4..22);
+        let check = proof(&spec, idx, "mul_with_jacobians", &sv, &vs, &perm);
+        assert_eq!(check.status, Status::Proved);
+        // ∂/∂a (outputs 4..13) transposed.
+        let mut wrong = perm.clone();
+        for k in 0..9 {
+            wrong[4 + k] = 4 + (k % 3) * 3 + k / 3;
+        }
+        let check = proof(&spec, idx, "mul_with_jacobians", &sv, &vs, &wrong);
+        assert_eq!(check.status, Status::Failed);
     }
 }
