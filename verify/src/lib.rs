@@ -7,7 +7,8 @@
 //!   implementation against the definition it implements, the same way; and every literal
 //!   form `name_as_written` against the public `name` where the literal form is defined
 //!   (`claims.rs`, `numeric.rs`);
-//! - the generated functions themselves, in both layouts and both scalar types ([`code`]).
+//! - the generated functions themselves, in both layouts and both scalar types ([`code`]), and
+//!   their Jacobians against central differences on the manifold ([`jacobians`]).
 //!
 //! Beside the audit, [`vectors`] writes the language-neutral test vectors of the API.
 //!
@@ -23,6 +24,7 @@ pub mod conditions;
 pub mod convention;
 pub mod exact;
 pub mod html;
+pub mod jacobians;
 pub mod junit;
 mod layout_proofs;
 mod numeric;
@@ -60,6 +62,7 @@ impl Default for Options {
 pub fn audit(spec: &Spec, opts: &Options) -> Vec<Check> {
     let mut out = spec_checks(spec, opts);
     out.extend(code::checks(opts));
+    out.extend(jacobians::checks(opts));
     out
 }
 

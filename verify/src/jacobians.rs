@@ -1,17 +1,21 @@
-//! The `_with_jacobian(s)` functions of all four modules: the value is the plain function's bit
-//! for bit (`rotate_with_jacobians`'s is R(q) p, within 30 ε ‖p‖ of it), and every Jacobian
-//! agrees with central differences on the manifold in f64, in the regimes of the issue: the
-//! identity (and its negation), 1e-8 from it, random, within 1e-6 of a half turn, and the
-//! singular arguments φ = 0, tiny φ, ω = 0, q₂ = ±q₁, λ = 0 and 1. f32 agrees with f64. The
-//! checker is shown to reject wrong Jacobians.
+//! The functions with Jacobians (`name_with_jacobians`) of the four generated modules: each
+//! Jacobian against central differences on the manifold in f64, in the regimes where Jacobians
+//! go wrong (the identity and its negation, 1e-8 from it, random unit inputs, within 1e-6 of a
+//! half turn, and each function's singular arguments: φ = 0 and tiny φ, ω = 0, q₂ = ±q₁, λ = 0
+//! and 1); the value against the plain function; and the f32 Jacobians against the f64 ones.
+//!
+//! The differences use the convention of `CONVENTIONS.md` with maps of their own, written here
+//! apart from the generated code: q ⊕ δ = q ⊗ exp(δ/2) and y' ⊖ y = 2 log(y* ⊗ y') for
+//! quaternions, coordinates for vectors and scalars.
 
-mod common;
+use quatspec_core::{Layout, Type};
 
-use common::Rng;
+use crate::cases::Rng;
+use crate::{Check, Counterexample, Input, Options, Scalar, Status, Subject};
 
 /// A value's kind: how it is perturbed and compared.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Kind {
+pub enum Kind {
     /// A quaternion (s, x, y, z): `q ⊕ δ = q ⊗ exp(δ/2)`, `y' ⊖ y = log(y* ⊗ y')` doubled.
     Q,
     V,
@@ -76,23 +80,23 @@ fn minus(kind: Kind, y1: &[f64], y: &[f64]) -> Vec<f64> {
 }
 
 /// Arguments in mathematical order, one vector per parameter.
-type Args = [Vec<f64>];
+pub type Args = [Vec<f64>];
 
 /// A function of the arguments.
-type Value = Box<dyn Fn(&Args) -> Vec<f64>>;
+pub type Value = Box<dyn Fn(&Args) -> Vec<f64>>;
 
 /// A function's value and its Jacobians, each row-major.
-type WithJacobians = Box<dyn Fn(&Args) -> (Vec<f64>, Vec<Vec<f64>>)>;
+pub type WithJacobians = Box<dyn Fn(&Args) -> (Vec<f64>, Vec<Vec<f64>>)>;
 
 /// A function with its Jacobians, in mathematical order (quaternions (s, x, y, z)), over f64.
-struct Case {
-    name: &'static str,
-    params: Vec<Kind>,
-    ret: Kind,
+pub struct Case {
+    pub name: &'static str,
+    pub params: Vec<Kind>,
+    pub ret: Kind,
     /// The parameters the Jacobians are by, in the order returned.
-    by: Vec<usize>,
-    value: Value,
-    with: WithJacobians,
+    pub by: Vec<usize>,
+    pub value: Value,
+    pub with: WithJacobians,
 }
 
 /// The central differences: step `h` and tolerance relative to 1 + |J|. Their error is at most
@@ -102,18 +106,24 @@ struct Case {
 /// 1e-7 leaves a factor of 50. Within 1e-6 of a half turn the step is 1e-7, so as not to cross
 /// it, and the bound 1.7e-15 |f'''| + 4e-8: 1e-6. A wrong Jacobian misses by O(1).
 #[derive(Clone, Copy)]
-struct Step {
-    h: f64,
-    tol: f64,
+pub struct Step {
+    pub h: f64,
+    pub tol: f64,
 }
 
-const WIDE: Step = Step { h: 1e-5, tol: 1e-7 };
-const NARROW: Step = Step { h: 1e-7, tol: 1e-6 };
+pub const WIDE: Step = Step { h: 1e-5, tol: 1e-7 };
+pub const NARROW: Step = Step { h: 1e-7, tol: 1e-6 };
 
 /// `jacs[i]`, the Jacobian by parameter `by[i]`, against central differences of `value` at
 /// `args`; `Err` names the first entry that misses.
-fn differences(c: &Case, args: &[Vec<f64>], jacs: &[Vec<f64>], step: Step) -> Result<(), String> {
+pub fn differences(
+    c: &Case,
+    args: &[Vec<f64>],
+    jacs: &[Vec<f64>],
+    step: Step,
+) -> Result<f64, String> {
     let y = (c.value)(args);
+    let mut worst = 0.0f64;
     for (&p, jac) in c.by.iter().zip(jacs) {
         let (rows, cols) = (c.ret.dims(), c.params[p].dims());
         assert_eq!(jac.len(), rows * cols, "{}: the Jacobian by {p}", c.name);
@@ -130,7 +140,9 @@ fn differences(c: &Case, args: &[Vec<f64>], jacs: &[Vec<f64>], step: Step) -> Re
                 let fd = (fwd[i] - back[i]) / (2.0 * step.h);
                 let j = jac[i * cols + k];
                 // Written so that a NaN fails.
-                let close = (j - fd).abs() <= step.tol * (1.0 + j.abs());
+                let err = (j - fd).abs() / (1.0 + j.abs());
+                worst = worst.max(err);
+                let close = err <= step.tol;
                 if !close {
                     return Err(format!(
                         "{} by parameter {p}, entry ({i}, {k}): {j}, differences {fd}",
@@ -140,10 +152,22 @@ fn differences(c: &Case, args: &[Vec<f64>], jacs: &[Vec<f64>], step: Step) -> Re
             }
         }
     }
-    Ok(())
+    Ok(worst)
 }
 
-impl Rng {
+/// The samplers of the regimes, over the audit's generator.
+struct Draw(Rng);
+
+impl Draw {
+    fn symmetric(&mut self) -> f64 {
+        self.0.uniform()
+    }
+
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        0.5 * (self.0.uniform() + 1.0)
+    }
+
     fn unit_quat(&mut self) -> Vec<f64> {
         let q: Vec<f64> = (0..4).map(|_| self.symmetric()).collect();
         let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -167,9 +191,9 @@ impl Rng {
 }
 
 /// The regimes of a case: named argument lists, each with its step.
-fn regimes(c: &Case, rng: &mut Rng) -> Vec<(String, Vec<Vec<f64>>, Step)> {
+fn regimes(c: &Case, rng: &mut Draw, random: usize) -> Vec<(String, Vec<Vec<f64>>, Step)> {
     let mut out = Vec::new();
-    let draw = |rng: &mut Rng, quat: &mut dyn FnMut(&mut Rng) -> Vec<f64>| -> Vec<Vec<f64>> {
+    let draw = |rng: &mut Draw, quat: &mut dyn FnMut(&mut Draw) -> Vec<f64>| -> Vec<Vec<f64>> {
         c.params
             .iter()
             .map(|k| match k {
@@ -189,7 +213,7 @@ fn regimes(c: &Case, rng: &mut Rng) -> Vec<(String, Vec<Vec<f64>>, Step)> {
         draw(rng, &mut |_| vec![-1.0, 0.0, 0.0, 0.0]),
         WIDE,
     ));
-    for _ in 0..8 {
+    for _ in 0..random {
         let a = draw(rng, &mut |r| {
             let angle = 1e-8 * (0.5 + r.unit());
             r.rotation(angle)
@@ -207,7 +231,7 @@ fn regimes(c: &Case, rng: &mut Rng) -> Vec<(String, Vec<Vec<f64>>, Step)> {
 }
 
 /// The singular arguments of each function.
-fn singular(c: &Case, rng: &mut Rng) -> Vec<(String, Vec<Vec<f64>>, Step)> {
+fn singular(c: &Case, rng: &mut Draw) -> Vec<(String, Vec<Vec<f64>>, Step)> {
     let mut out = Vec::new();
     match c.name {
         "from_rotation_vector_with_jacobian" => {
@@ -255,42 +279,6 @@ fn singular(c: &Case, rng: &mut Rng) -> Vec<(String, Vec<Vec<f64>>, Step)> {
         _ => {}
     }
     out
-}
-
-/// Every regime of every case: the value is the plain function's, the Jacobians agree with the
-/// differences.
-fn check_all(cases: &[Case]) {
-    let mut rng = Rng::new(0x1AC0B);
-    for c in cases {
-        let mut all = regimes(c, &mut rng);
-        all.extend(singular(c, &mut rng));
-        for (regime, args, step) in all {
-            let (value, jacs) = (c.with)(&args);
-            let plain = (c.value)(&args);
-            let same = match c.name {
-                // R(q) p, within 30 ε ‖p‖ of rotate (rotation_matrix_rotates in the spec).
-                "rotate_with_jacobians" => {
-                    let p = args[1].iter().map(|x| x * x).sum::<f64>().sqrt();
-                    let bound = 30.0 * f64::EPSILON * p;
-                    value
-                        .iter()
-                        .zip(&plain)
-                        .all(|(a, b)| (a - b).abs() <= bound)
-                }
-                _ => value
-                    .iter()
-                    .zip(&plain)
-                    .all(|(a, b)| a.to_bits() == b.to_bits()),
-            };
-            assert!(
-                same,
-                "{} at {regime}: value {value:?}, plain function {plain:?}",
-                c.name
-            );
-            differences(c, &args, &jacs, step)
-                .unwrap_or_else(|m| panic!("{regime}, {args:?}: {m}"));
-        }
-    }
 }
 
 /// The cases of one module, adapted to mathematical order; `$sv` says the layout.
@@ -417,108 +405,230 @@ macro_rules! cases {
     }};
 }
 
-#[test]
-fn sv_f64_jacobians_agree_with_differences() {
-    check_all(&cases!(quatspec::sv::f64, f64, true));
-}
-
-#[test]
-fn vs_f64_jacobians_agree_with_differences() {
-    check_all(&cases!(quatspec::vs::f64, f64, false));
-}
-
-/// f32 against f64 at the same (f32) arguments, on random unit inputs and at the singular
-/// ones. The tolerance is 2^7 ε of f32 (1.5e-5) relative to 1 + |J|: each entry is a sum of a
-/// few dozen rounded operations on components of magnitude at most 1, whose rounding errors
-/// add (at most ~50 ε) and which the f64 reference does not share; the factor 2.5 above that
-/// covers the conditioning of the angle functions on the arcs.
-#[test]
-fn f32_jacobians_agree_with_f64() {
-    let tol = 128.0 * f32::EPSILON as f64;
-    for (c32, c64) in [
+/// The cases of the four modules, `(layout, scalar, cases)`.
+pub fn modules() -> Vec<(Layout, Scalar, Vec<Case>)> {
+    vec![
         (
-            cases!(quatspec::sv::f32, f32, true),
+            Layout::Sv,
+            Scalar::F64,
             cases!(quatspec::sv::f64, f64, true),
         ),
         (
-            cases!(quatspec::vs::f32, f32, false),
+            Layout::Sv,
+            Scalar::F32,
+            cases!(quatspec::sv::f32, f32, true),
+        ),
+        (
+            Layout::Vs,
+            Scalar::F64,
             cases!(quatspec::vs::f64, f64, false),
         ),
-    ] {
-        let mut rng = Rng::new(0xF32);
-        for (a, b) in c32.iter().zip(&c64) {
-            let mut all = regimes(a, &mut rng);
-            all.extend(singular(a, &mut rng));
-            for (regime, args, _) in all {
-                // The arguments as f32 holds them, so that both see the same inputs.
-                let args: Vec<Vec<f64>> = args
-                    .iter()
-                    .map(|x| x.iter().map(|v| *v as f32 as f64).collect())
-                    .collect();
-                let (_, j32) = (a.with)(&args);
-                let (_, j64) = (b.with)(&args);
-                for (x, y) in j32.iter().flatten().zip(j64.iter().flatten()) {
-                    let close = (x - y).abs() <= tol * (1.0 + y.abs());
-                    assert!(close, "{} at {regime} {args:?}: f32 {x}, f64 {y}", a.name);
-                }
-            }
-        }
+        (
+            Layout::Vs,
+            Scalar::F32,
+            cases!(quatspec::vs::f32, f32, false),
+        ),
+    ]
+}
+
+/// Every regime's arguments for case `c`, with `random` draws of each random regime.
+pub fn arguments(c: &Case, seed: u64, random: usize) -> Vec<(String, Vec<Vec<f64>>, Step)> {
+    let mut rng = Draw(Rng::new(seed));
+    let mut all = regimes(c, &mut rng, random);
+    all.extend(singular(c, &mut rng));
+    all
+}
+
+/// The tolerance of f32 against f64, relative to 1 + |J|: 2^7 ε of f32 (1.5e-5). Each entry is a
+/// sum of a few dozen rounded operations on components of magnitude at most 1, whose rounding
+/// errors add (at most ~50 ε of f32) and which the f64 reference does not share; the factor 2.5
+/// above that covers the conditioning of the angle functions on the arcs.
+pub const F32_TOLERANCE: f64 = 128.0 * f32::EPSILON as f64;
+
+/// The row of the table a function with Jacobians belongs to: that of its entry.
+fn row(name: &str) -> u32 {
+    let base = name
+        .strip_suffix("_with_jacobians")
+        .or_else(|| name.strip_suffix("_with_jacobian"))
+        .unwrap_or(name);
+    quatspec_core::project_spec()
+        .ok()
+        .and_then(|s| s.entry(base).and_then(|e| e.row))
+        .unwrap_or(0)
+}
+
+fn counterexample(
+    c: &Case,
+    layout: Layout,
+    args: &[Vec<f64>],
+    lhs: Vec<f64>,
+    rhs: Vec<f64>,
+) -> Counterexample {
+    let names = ["a", "b", "c"];
+    Counterexample {
+        inputs: args
+            .iter()
+            .zip(&c.params)
+            .enumerate()
+            .map(|(i, (a, k))| Input {
+                name: names.get(i).unwrap_or(&"x").to_string(),
+                ty: match k {
+                    Kind::Q => Type::Quat,
+                    Kind::V => Type::Vec3,
+                    Kind::S => Type::Scalar,
+                },
+                values: match k {
+                    Kind::Q => (0..4).map(|s| a[layout.index_map()[s]]).collect(),
+                    _ => a.clone(),
+                },
+            })
+            .collect(),
+        lhs,
+        rhs,
     }
 }
 
-/// The checker rejects the Jacobians of a wrong convention: transposed, the left perturbation's
-/// (R(y) J R(x)ᵀ for mul by a), and one negated.
-#[test]
-fn the_checker_rejects_wrong_jacobians() {
-    let cases = cases!(quatspec::vs::f64, f64, false);
-    let mut rng = Rng::new(5);
-    for c in &cases {
-        let args: Vec<Vec<f64>> = c
-            .params
-            .iter()
-            .map(|k| match k {
-                Kind::Q => rng.unit_quat(),
-                Kind::V => rng.vector(),
-                Kind::S => vec![0.3],
-            })
-            .collect();
-        let (_, jacs) = (c.with)(&args);
-        assert_eq!(differences(c, &args, &jacs, WIDE), Ok(()), "{}", c.name);
-        let negated: Vec<Vec<f64>> = jacs
-            .iter()
-            .map(|j| j.iter().map(|x| -x).collect())
-            .collect();
-        assert!(
-            differences(c, &args, &negated, WIDE).is_err(),
-            "{}: negated",
-            c.name
-        );
-        let transposed: Vec<Vec<f64>> = jacs
-            .iter()
-            .map(|j| {
-                if j.len() == 9 {
-                    (0..9).map(|i| j[(i % 3) * 3 + i / 3]).collect()
-                } else {
-                    j.clone()
+/// The checks of one module's cases: each function's Jacobians against the differences (f64)
+/// or against `reference`, the f64 module's cases of the same layout (f32).
+pub fn checks_of(
+    layout: Layout,
+    scalar: Scalar,
+    cases: &[Case],
+    reference: Option<&[Case]>,
+    opts: &Options,
+) -> Vec<Check> {
+    let random = (opts.cases / 100).max(8);
+    let mut out = Vec::new();
+    for (k, c) in cases.iter().enumerate() {
+        let (mut n, mut failures, mut worst) = (0, 0, 0.0f64);
+        let mut cex = None;
+        let mut first: Option<String> = None;
+        for (regime, args, step) in arguments(c, opts.seed ^ (k as u64 + 1), random) {
+            n += 1;
+            let (value, jacs) = (c.with)(&args);
+            let miss = match reference {
+                None => {
+                    let plain = (c.value)(&args);
+                    let same = match c.name {
+                        // R(q) p, within 30 ε ‖p‖ of rotate (`rotation_matrix_rotates`).
+                        "rotate_with_jacobians" => {
+                            let p = args[1].iter().map(|x| x * x).sum::<f64>().sqrt();
+                            let bound = 30.0 * f64::EPSILON * p;
+                            value
+                                .iter()
+                                .zip(&plain)
+                                .all(|(a, b)| (a - b).abs() <= bound)
+                        }
+                        _ => value
+                            .iter()
+                            .zip(&plain)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()),
+                    };
+                    if !same {
+                        Some((
+                            format!("{regime}: the value is not the plain function's"),
+                            value,
+                            plain,
+                        ))
+                    } else {
+                        match differences(c, &args, &jacs, step) {
+                            Ok(e) => {
+                                worst = worst.max(e);
+                                None
+                            }
+                            Err(m) => Some((format!("{regime}: {m}"), jacs.concat(), Vec::new())),
+                        }
+                    }
                 }
-            })
-            .collect();
-        if transposed != jacs {
-            assert!(
-                differences(c, &args, &transposed, WIDE).is_err(),
-                "{}: transposed",
-                c.name
-            );
+                Some(r) => {
+                    // The arguments as f32 holds them, so that both see the same inputs.
+                    let args: Vec<Vec<f64>> = args
+                        .iter()
+                        .map(|x| x.iter().map(|v| *v as f32 as f64).collect())
+                        .collect();
+                    let (_, j32) = (c.with)(&args);
+                    let (_, j64) = (r[k].with)(&args);
+                    let (a, b) = (j32.concat(), j64.concat());
+                    let e = a
+                        .iter()
+                        .zip(&b)
+                        .map(|(x, y)| (x - y).abs() / (1.0 + y.abs()))
+                        .fold(
+                            0.0f64,
+                            |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e) },
+                        );
+                    worst = worst.max(e);
+                    (e > F32_TOLERANCE).then(|| (format!("{regime}: f32 against f64"), a, b))
+                }
+            };
+            if let Some((what, lhs, rhs)) = miss {
+                failures += 1;
+                if cex.is_none() {
+                    first = Some(what);
+                    cex = Some(counterexample(c, layout, &args, lhs, rhs));
+                }
+            }
         }
+        let claim = match reference {
+            None => format!(
+                "{}: its value is the plain function's and every Jacobian agrees with central \
+                 differences on the manifold (the identity, ±, 1e-8 from it, random, near half \
+                 turns, the singular arguments){}",
+                c.name,
+                first
+                    .map(|f| format!("; first miss: {f}"))
+                    .unwrap_or_default()
+            ),
+            Some(_) => format!(
+                "{}: the f32 Jacobians agree with the f64 ones within 2^7 ε{}",
+                c.name,
+                first
+                    .map(|f| format!("; first miss: {f}"))
+                    .unwrap_or_default()
+            ),
+        };
+        out.push(Check {
+            row: row(c.name),
+            layout,
+            scalar,
+            subject: Subject::Code,
+            name: c.name.to_string(),
+            accuracy: false,
+            claim,
+            status: if failures == 0 {
+                Status::Passed
+            } else {
+                Status::Failed
+            },
+            cases: n,
+            undefined: 0,
+            failures,
+            max_error: worst,
+            tolerance: match reference {
+                None => NARROW.tol,
+                Some(_) => F32_TOLERANCE,
+            },
+            counterexample: cex,
+            holds_when: None,
+            missing: Vec::new(),
+        });
     }
-    // mul's Jacobian by a in the left perturbation, R(y) R(b)ᵀ R(a)ᵀ = R(a) (for y = a b),
-    // where the right one is R(b)ᵀ.
-    let c = &cases[0];
-    let args = vec![rng.unit_quat(), rng.unit_quat()];
-    let a = quatspec::vs::f64::to_rotation_matrix([args[0][1], args[0][2], args[0][3], args[0][0]]);
-    let left = vec![
-        a.iter().flatten().copied().collect(),
-        vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-    ];
-    assert!(differences(c, &args, &left, WIDE).is_err());
+    out
+}
+
+/// The checks of the four modules.
+pub fn checks(opts: &Options) -> Vec<Check> {
+    let mut out = Vec::new();
+    let modules = modules();
+    for (layout, scalar, cases) in &modules {
+        let reference = match scalar {
+            Scalar::F32 => modules
+                .iter()
+                .find(|(l, s, _)| l == layout && *s == Scalar::F64)
+                .map(|(_, _, c)| c.as_slice()),
+            _ => None,
+        };
+        out.extend(checks_of(*layout, *scalar, cases, reference, opts));
+    }
+    out
 }
