@@ -7,7 +7,7 @@ use std::fmt::Write;
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Entry, EntryKind, Func, Spec, Type};
 
-use crate::docs::{checked_doc, function_doc, Target};
+use crate::docs::{checked_doc, function_doc, jacobians_doc, Target};
 use crate::function::EntryGraphs;
 use crate::plan::{self, Plan};
 use crate::render::clike::{self, c_float, shape, Dialect, C_ACOS_F32, C_BITS};
@@ -159,8 +159,70 @@ fn functions(
                 funcs: guard.funcs(),
             });
         }
+        if let Some((x, types)) = &graphs.jacobians {
+            let name = quatspec_core::check::jacobians_name(&e.name, e.jacobians.len());
+            if !selection.names(&name) {
+                continue;
+            }
+            let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
+            let doc = jacobians_doc(spec, e, body.ops(), layout);
+            out.push(CFunction {
+                text: with_jacobians(e, &name, types, &doc, &body, scalar, prefix),
+                funcs: body.funcs(),
+            });
+        }
     }
     out
+}
+
+/// `name`, entry `e`'s value and Jacobians (of the types `types`), each written through an out
+/// parameter of its own in the order of the Rust tuple: `out`, then `d_<p>` for each parameter
+/// `p` differentiated by (`T *d_p` for a scalar).
+fn with_jacobians(
+    e: &Entry,
+    name: &str,
+    types: &[Type],
+    doc: &[String],
+    body: &Plan,
+    scalar: Scalar,
+    prefix: &str,
+) -> String {
+    let b = clike::body(body, Dialect::C, scalar, prefix);
+    let mut outs = vec!["out".to_string()];
+    outs.extend(
+        e.jacobians
+            .iter()
+            .map(|&p| format!("d_{}", e.params[p].name)),
+    );
+    let mut ps: Vec<String> = e
+        .params
+        .iter()
+        .map(|p| param(&p.name, p.ty, scalar, false))
+        .collect();
+    for (o, t) in outs.iter().zip(types) {
+        ps.push(match t {
+            Type::Scalar => format!("{} *{o}", c_float(scalar)),
+            _ => param(o, *t, scalar, true),
+        });
+    }
+    let mut s = comment(doc);
+    let _ = writeln!(s, "static inline void {prefix}{name}({}) {{", ps.join(", "));
+    s.push_str(&clike::join(&b.lines));
+    let mut values = b.values.iter();
+    for (o, t) in outs.iter().zip(types) {
+        let rows = shape(*t).1;
+        for i in 0..t.components() {
+            let v = values.next().expect("a value for each component");
+            let at = match (t, rows) {
+                (Type::Scalar, _) => format!("*{o}"),
+                (_, None) => format!("{o}[{i}]"),
+                (_, Some(n)) => format!("{o}[{}][{}]", i / n, i % n),
+            };
+            let _ = writeln!(s, "    {at} = {v};");
+        }
+    }
+    s.push_str("}\n");
+    s
 }
 
 /// `#ifndef` guard of a header from its prefix: `QUATSPEC_VS_F64_H`.
