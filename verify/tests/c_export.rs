@@ -550,3 +550,144 @@ int main(void) {
         "bits of the results that differ"
     );
 }
+
+/// The C functions with Jacobians (`name_with_jacobians`, results through out parameters in the
+/// order of the Rust tuple) return what the Rust ones return, bit for bit, in the four headers.
+#[test]
+fn the_c_functions_with_jacobians_equal_rust_bit_for_bit() {
+    use quatspec_verify::jacobians::{modules, Kind};
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let dir = work_dir("c_jacobians");
+    // Arguments in mathematical order: unit quaternions, a vector, a scalar.
+    let quats = [
+        [0.5, -0.5, 0.5, 0.5],
+        [0.6, 0.0, 0.8, 0.0],
+        [0.8, 0.36, -0.48, 0.0],
+    ];
+    let vector = [0.3, -1.2, 0.7];
+    for (layout, scalar, cases) in modules() {
+        let (t, bits) = match scalar {
+            quatspec_verify::Scalar::F32 => ("float", 32),
+            _ => ("double", 64),
+        };
+        let s = if bits == 32 { Scalar::F32 } else { Scalar::F64 };
+        let name = format!("q_{}_{}", layout.name(), s.name());
+        std::fs::write(dir.join(format!("{name}.h")), header_text(&spec, layout, s))
+            .expect("write");
+        let prefix = c_prefix(layout, s);
+        let mut body = String::new();
+        let mut expected: Vec<String> = Vec::new();
+        for c in &cases {
+            let mut args: Vec<Vec<f64>> = Vec::new();
+            let mut call_args = Vec::new();
+            let mut qi = 0;
+            for (i, k) in c.params.iter().enumerate() {
+                let a: Vec<f64> = match k {
+                    Kind::Q => {
+                        qi += 1;
+                        quats[qi - 1].to_vec()
+                    }
+                    Kind::V => vector.to_vec(),
+                    Kind::S => vec![0.3],
+                };
+                let stored: Vec<f64> = match k {
+                    Kind::Q => (0..4).map(|s| a[layout.index_map()[s]]).collect(),
+                    _ => a.clone(),
+                };
+                let lit: Vec<String> = stored.iter().map(|x| format!("{x:?}")).collect();
+                match k {
+                    Kind::S => call_args.push(lit[0].clone()),
+                    _ => {
+                        let _ = writeln!(
+                            body,
+                            "    {{ const {t} a{i}[{}] = {{{}}};",
+                            lit.len(),
+                            lit.join(", ")
+                        );
+                        call_args.push(format!("a{i}"));
+                    }
+                }
+                args.push(a);
+            }
+            let opened = c.params.iter().filter(|k| **k != Kind::S).count();
+            let (value, jacs) = (c.with)(&args);
+            // The value in storage order, then each Jacobian row-major.
+            let stored_value: Vec<f64> = if c.ret == Kind::Q {
+                (0..4).map(|s| value[layout.index_map()[s]]).collect()
+            } else {
+                value.clone()
+            };
+            let mut outs = vec![stored_value];
+            outs.extend(jacs);
+            let mut names = Vec::new();
+            for (k, o) in outs.iter().enumerate() {
+                let _ = writeln!(body, "    {t} o{k}[{}];", o.len());
+                names.push(format!("o{k}"));
+            }
+            let _ = writeln!(
+                body,
+                "    {prefix}{}({}, {});",
+                c.name,
+                call_args.join(", "),
+                names
+                    .iter()
+                    .zip(&outs)
+                    .map(|(n, o)| if o.len() == 9 {
+                        format!("(void *){n}")
+                    } else {
+                        n.clone()
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            for (k, o) in outs.iter().enumerate() {
+                for (i, x) in o.iter().enumerate() {
+                    let _ = writeln!(body, "    put(o{k}[{i}]);");
+                    expected.push(if bits == 32 {
+                        format!("{:08x}", (*x as f32).to_bits())
+                    } else {
+                        format!("{:016x}", x.to_bits())
+                    });
+                }
+            }
+            body.push_str(&"    }\n".repeat(opened));
+        }
+        let put = if bits == 32 {
+            "static void put(float x) { uint32_t b; memcpy(&b, &x, 4); printf(\"%08\" PRIx32 \"\\n\", b); }"
+        } else {
+            "static void put(double x) { uint64_t b; memcpy(&b, &x, 8); printf(\"%016\" PRIx64 \"\\n\", b); }"
+        };
+        let program = format!(
+            "#include <inttypes.h>\n#include <stdio.h>\n#include <string.h>\n#include \"{name}.h\"\n{put}\nint main(void) {{\n{body}    return 0;\n}}\n"
+        );
+        let src = dir.join(format!("{name}.c"));
+        std::fs::write(&src, program).expect("write");
+        let exe = dir.join(&name);
+        let (sp, ep) = (src.to_str().expect("UTF-8"), exe.to_str().expect("UTF-8"));
+        compile(
+            "gcc",
+            &[
+                "-std=c99",
+                "-O2",
+                "-ffp-contract=off",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-pedantic",
+                sp,
+                "-o",
+                ep,
+                "-lm",
+            ],
+        );
+        let out = Command::new(&exe).output().expect("run the driver");
+        let got: Vec<String> = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(str::to_string)
+            .collect();
+        assert_eq!(got.len(), expected.len(), "{name}: the number of results");
+        for (i, (g, e)) in got.iter().zip(&expected).enumerate() {
+            assert_eq!(g, e, "{name}: result {i} differs from Rust");
+        }
+    }
+}
