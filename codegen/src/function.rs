@@ -90,7 +90,9 @@ pub(crate) fn function_from(
         accuracy,
     };
     let mut doc = docs::function_doc(spec, e, ops, target);
-    let scalar_body = match by_registers(&body, e, scalar) {
+    let by_components = || render::scalar::result_of_components(&body, e.ret, scalar);
+    let scalar_body = match by_registers(&body, e, scalar, rust_type(e.ret, scalar), by_components)
+    {
         Some((stmts, call)) => ast::block(stmts, call),
         None => ast::block(stmts, result),
     };
@@ -157,10 +159,12 @@ pub(crate) fn function_from(
 /// callee loads two components that straddle them (q_x, q_y of the sv layout, at offset 8), the
 /// load waits for both stores instead of being forwarded from one. `sv::f64::to_rotation_vector`
 /// took 43 ns where `vs` took 19 in the benchmark. Scalars are passed in registers.
-fn by_registers(
+pub(crate) fn by_registers(
     plan: &plan::Plan,
     e: &Entry,
     scalar: Scalar,
+    ret: syn::Type,
+    result: impl Fn() -> (Vec<syn::Stmt>, syn::Expr),
 ) -> Option<(Vec<syn::Stmt>, syn::Expr)> {
     let long = plan
         .funcs()
@@ -170,7 +174,7 @@ fn by_registers(
     if scalar != Scalar::F64 || !long || !in_memory {
         return None;
     }
-    let (stmts, value) = render::scalar::result_of_components(plan, e.ret, scalar);
+    let (stmts, value) = result();
     let names = render::scalar::components(plan, &e.params);
     let sig = ast::Signature {
         public: false,
@@ -179,7 +183,7 @@ fn by_registers(
             .iter()
             .map(|n| (n.to_string(), ast::ty(scalar.name())))
             .collect(),
-        ret: rust_type(e.ret, scalar),
+        ret,
     };
     let mut attrs = vec![ast::attr_list("inline", quote! { never })];
     attrs.extend(negated_comparison_allow(plan.negated_comparison()));

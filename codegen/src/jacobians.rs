@@ -22,8 +22,11 @@ pub(crate) fn function(
     let name = quatspec_core::check::jacobians_name(&e.name, e.jacobians.len());
     let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, scalar);
     let ops = body.ops();
-    let (stmts, value) = render::scalar::results(&body, types, scalar);
     let ret = ast::ty_tuple(types.iter().map(|t| rust_type(*t, scalar)).collect());
+    // Long f64 bodies take their components in registers, as the plain functions do.
+    let by_components = || render::scalar::results_of_components(&body, types, scalar);
+    let (stmts, value) = function::by_registers(&body, e, scalar, ret.clone(), by_components)
+        .unwrap_or_else(|| render::scalar::results(&body, types, scalar));
     let doc = docs::jacobians_doc(spec, e, ops, layout);
     let sig = function::signature(e, &name, ret, scalar);
     let mut item = function::item(&doc, &body, sig, ast::block(stmts, value).stmts);

@@ -91,12 +91,32 @@ pub fn parts(plan: &Plan, scalar: Scalar) -> (Vec<syn::Stmt>, Vec<Expr>) {
 /// outputs: the tuple of them, each of its type in `types` (a function with its Jacobians).
 pub fn results(plan: &Plan, types: &[Type], scalar: Scalar) -> (Vec<syn::Stmt>, Expr) {
     let (stmts, values) = parts(plan, scalar);
+    (stmts, tuple_of(types, values))
+}
+
+/// [`results`] without the unpacking of parameters, as [`result_of_components`].
+pub fn results_of_components(
+    plan: &Plan,
+    types: &[Type],
+    scalar: Scalar,
+) -> (Vec<syn::Stmt>, Expr) {
+    let r = Renderer { scalar };
+    let mut stmts = Vec::new();
+    for s in &plan.body.stmts {
+        r.stmt(s, &mut stmts);
+    }
+    let values = plan.body.values.iter().map(|v| r.expr(v).0).collect();
+    (stmts, tuple_of(types, values))
+}
+
+/// The tuple of results of the types `types` from their components, in order.
+fn tuple_of(types: &[Type], values: Vec<Expr>) -> Expr {
     let mut rest = values.into_iter();
     let parts = types
         .iter()
         .map(|t| result_expr(*t, rest.by_ref().take(t.components()).collect()))
         .collect();
-    (stmts, ast::tuple(parts))
+    ast::tuple(parts)
 }
 
 /// A constant of the plan (a literal, or a constant of the scalar type) as the scalar code
