@@ -8,7 +8,7 @@ use quatspec_core::model::{Builtin, Claim, EntryKind, TExpr, TKind};
 use quatspec_core::{Layout, Spec};
 
 use crate::cases::param_kinds;
-use crate::numeric::{Comparison, Mode};
+use crate::numeric::{Comparison, Judge, Mode};
 use crate::{exact, Check, Options, Scalar, Status, Subject};
 
 /// The checks of every claim and literal form of the spec, entry by entry.
@@ -52,30 +52,31 @@ fn claim_checks(spec: &Spec, idx: usize, claim: &Claim, opts: &Options, out: &mu
             && matches!(claim.expr.kind, TKind::Builtin(Builtin::Jacobian, _));
         if of_jacobian {
             out.extend(exact);
-            for (l, r, mode, what) in [
+            let comparison = Comparison {
+                spec,
+                idx,
+                layout,
+                lhs: &rhs,
+                rhs: &lhs,
+                mode: Mode::ValuesWhereLhsFinite,
+            };
+            let judges = vec![
                 (
-                    &rhs,
-                    &lhs,
-                    Mode::ValuesWhereLhsFinite,
-                    "where the derived one is finite",
+                    Judge {
+                        swap: false,
+                        mode: Mode::ValuesWhereLhsFinite,
+                    },
+                    format!("{text} where the derived one is finite"),
                 ),
                 (
-                    &lhs,
-                    &rhs,
-                    Mode::LhsFiniteWhereRhsFinite,
-                    "and is finite wherever it is",
+                    Judge {
+                        swap: true,
+                        mode: Mode::LhsFiniteWhereRhsFinite,
+                    },
+                    format!("{text} and is finite wherever it is"),
                 ),
-            ] {
-                let comparison = Comparison {
-                    spec,
-                    idx,
-                    layout,
-                    lhs: l,
-                    rhs: r,
-                    mode,
-                };
-                out.push(comparison.check(table, format!("{text} {what}"), opts));
-            }
+            ];
+            out.extend(comparison.checks(table, judges, opts));
             continue;
         }
         let numeric = Comparison {
@@ -120,33 +121,36 @@ fn implementation_checks(
         if let Some(c) = exact_check(spec, def, layout, sides, table, &text) {
             out.push(c);
         }
-        for (lhs, rhs, mode, claim) in [
+        // The definition where it is finite, and the generated form's finiteness wherever the
+        // definition is finite: one evaluation of each side per case for both.
+        let comparison = Comparison {
+            spec,
+            idx: def,
+            layout,
+            lhs: &definition,
+            rhs: &generated,
+            mode: Mode::ValuesWhereLhsFinite,
+        };
+        let judges = vec![
             (
-                &definition,
-                &generated,
-                Mode::ValuesWhereLhsFinite,
+                Judge {
+                    swap: false,
+                    mode: Mode::ValuesWhereLhsFinite,
+                },
                 format!("{text} where the definition is finite"),
             ),
             (
-                &generated,
-                &definition,
-                Mode::LhsFiniteWhereRhsFinite,
+                Judge {
+                    swap: true,
+                    mode: Mode::LhsFiniteWhereRhsFinite,
+                },
                 format!(
                     "{} as generated is finite wherever its definition is",
                     d.name
                 ),
             ),
-        ] {
-            let comparison = Comparison {
-                spec,
-                idx: def,
-                layout,
-                lhs,
-                rhs,
-                mode,
-            };
-            out.push(comparison.check(table, claim, opts));
-        }
+        ];
+        out.extend(comparison.checks(table, judges, opts));
     }
 }
 
@@ -175,7 +179,15 @@ fn literal_form_checks(spec: &Spec, idx: usize, opts: &Options, out: &mut Vec<Ch
         let rhs = expand_entry(spec, pidx, layout);
         // Where the table's form disagrees or has no value it is the table's form that fails:
         // the generated function is checked on its own elsewhere.
-        for (mode, claim) in [
+        let comparison = Comparison {
+            spec,
+            idx,
+            layout,
+            lhs: &lhs,
+            rhs: &rhs,
+            mode: Mode::ValuesWhereLhsFinite,
+        };
+        let judges = [
             (
                 Mode::ValuesWhereLhsFinite,
                 "agrees with the generated {} where it is finite",
@@ -184,18 +196,14 @@ fn literal_form_checks(spec: &Spec, idx: usize, opts: &Options, out: &mut Vec<Ch
                 Mode::LhsFiniteWhereRhsFinite,
                 "is finite wherever the generated {} is",
             ),
-        ] {
+        ]
+        .into_iter()
+        .map(|(mode, claim)| {
             let claim = format!("the table's {} {}", e.name, claim.replace("{}", public));
-            let comparison = Comparison {
-                spec,
-                idx,
-                layout,
-                lhs: &lhs,
-                rhs: &rhs,
-                mode,
-            };
-            out.push(comparison.check(true, claim, opts));
-        }
+            (Judge { swap: false, mode }, claim)
+        })
+        .collect();
+        out.extend(comparison.checks(true, judges, opts));
     }
 }
 
