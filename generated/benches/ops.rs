@@ -1,6 +1,6 @@
 //! The generated functions against glam and nalgebra, on the same inputs in the same run.
 //!
-//! Three kinds of group, each over 1024 elements per pass (criterion reports the time per 1024;
+//! Four kinds of group, each over 1024 elements per pass (criterion reports the time per 1024;
 //! ratios between rows of a group are what matters), small enough to stay in L2:
 //!
 //! - `<op>` (`mul`, `rotate`, ...): one call per element, each input read through an opaque
@@ -10,6 +10,10 @@
 //! - `batch/<function>`: the modules' batch functions (`mul_slice`, `rotate_many`, ...) against
 //!   the peers' plain loops for the same operation, and for `rotate_many` also against the
 //!   matrix built once and applied to every point.
+//!
+//! - `jacobians/<function>`: the functions with Jacobians, one call per element, against the
+//!   value and the textbook closed form of the Jacobians written with glam's or nalgebra's
+//!   matrices, what a user of them pays today.
 //!
 //! `throughput_1m` runs plain loops over slices of 1,000,000 quaternions. `python3
 //! generated/benches/ratios.py` turns the results in `target/criterion` into the ratio tables of
@@ -637,6 +641,461 @@ fn slerp_long<T: nalgebra::RealField + Copy>(
     UnitQuaternion::new_unchecked(Quaternion::from(v.into_inner()))
 }
 
+/// What a user of glam writes today for a function with Jacobians: the value, then the closed
+/// form from the textbooks in glam's matrices, with the series' leading terms below a small
+/// angle. The right perturbation, as ours.
+macro_rules! glam_jacobians {
+    ($name:ident, $q:ty, $v:ty, $m:ty, $t:ty, $small:expr) => {
+        mod $name {
+            use super::*;
+            pub fn skew(v: $v) -> $m {
+                <$m>::from_cols(
+                    <$v>::new(0.0, v.z, -v.y),
+                    <$v>::new(-v.z, 0.0, v.x),
+                    <$v>::new(v.y, -v.x, 0.0),
+                )
+            }
+            /// J_r(φ) = 1 - (1 - cos θ)/θ² [φ×] + (θ - sin θ)/θ³ [φ×]².
+            pub fn jr(phi: $v) -> $m {
+                let t2 = phi.length_squared();
+                let k = skew(phi);
+                let (a, b) = if t2 < $small {
+                    (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
+                } else {
+                    let t = t2.sqrt();
+                    ((1.0 - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+                };
+                <$m>::IDENTITY - k * a + k * k * b
+            }
+            /// J_r(φ)⁻¹ = 1 + ½[φ×] + (1/θ² - (1 + cos θ)/(2θ sin θ)) [φ×]².
+            pub fn jr_inv(phi: $v) -> $m {
+                let t2 = phi.length_squared();
+                let k = skew(phi);
+                let c = if t2 < $small {
+                    1.0 / 12.0 + t2 / 720.0
+                } else {
+                    let t = t2.sqrt();
+                    1.0 / t2 - (1.0 + t.cos()) / (2.0 * t * t.sin())
+                };
+                <$m>::IDENTITY + k * 0.5 + k * k * c
+            }
+            pub fn mul(a: $q, b: $q) -> ($q, $m, $m) {
+                (a * b, <$m>::from_quat(b).transpose(), <$m>::IDENTITY)
+            }
+            pub fn unit_inverse(a: $q) -> ($q, $m) {
+                (a.conjugate(), -<$m>::from_quat(a))
+            }
+            pub fn rotate(a: $q, p: $v) -> ($v, $m, $m) {
+                let r = <$m>::from_quat(a);
+                (r * p, -(r * skew(p)), r)
+            }
+            pub fn rotate_inverse(a: $q, p: $v) -> ($v, $m, $m) {
+                let rt = <$m>::from_quat(a).transpose();
+                let y = rt * p;
+                (y, skew(y), rt)
+            }
+            pub fn from_rotation_vector(p: $v) -> ($q, $m) {
+                (<$q>::from_scaled_axis(p), jr(p))
+            }
+            pub fn to_rotation_vector(a: $q) -> ($v, $m) {
+                let a = if a.w < 0.0 { -a } else { a };
+                let phi = a.to_scaled_axis();
+                (phi, jr_inv(phi))
+            }
+            pub fn step(a: $q, w: $v, t: $t) -> ($q, $m, $m) {
+                let e = <$q>::from_scaled_axis(w * t);
+                let jw = <$m>::from_quat(a).transpose() * jr(w * t) * t;
+                (e * a, <$m>::IDENTITY, jw)
+            }
+            pub fn slerp_shortest(a: $q, b: $q, t: $t) -> ($q, $m, $m, $v) {
+                let d = a.conjugate() * b;
+                let d = if d.w < 0.0 { -d } else { d };
+                let phi = d.to_scaled_axis();
+                let jt = jr(phi * t);
+                let j1 = <$m>::from_quat(<$q>::from_scaled_axis(phi * t)).transpose()
+                    - jt * jr_inv(-phi) * t;
+                let j2 = jt * jr_inv(phi) * t;
+                (a.slerp(b, t), j1, j2, phi)
+            }
+        }
+    };
+}
+
+glam_jacobians!(glam32_jacobians, Quat, Vec3, Mat3, f32, 1e-3);
+glam_jacobians!(glam64_jacobians, DQuat, DVec3, DMat3, f64, 1e-6);
+
+/// What a user of nalgebra writes today, as [`glam_jacobians`].
+mod nalgebra_jacobians {
+    use nalgebra::{Matrix3, RealField, UnitQuaternion, Vector3};
+
+    fn small<T: RealField + Copy>() -> T {
+        T::default_epsilon().sqrt() * nalgebra::convert::<f64, T>(1e-2)
+    }
+
+    fn c<T: RealField + Copy>(x: f64) -> T {
+        nalgebra::convert(x)
+    }
+
+    pub fn jr<T: RealField + Copy>(phi: Vector3<T>) -> Matrix3<T> {
+        let t2 = phi.norm_squared();
+        let k = phi.cross_matrix();
+        let (a, b) = if t2 < small() {
+            (
+                c::<T>(0.5) - t2 / c(24.0),
+                c::<T>(1.0 / 6.0) - t2 / c(120.0),
+            )
+        } else {
+            let t = t2.sqrt();
+            ((T::one() - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+        };
+        Matrix3::<T>::identity() - k * a + k * k * b
+    }
+
+    pub fn jr_inv<T: RealField + Copy>(phi: Vector3<T>) -> Matrix3<T> {
+        let t2 = phi.norm_squared();
+        let k = phi.cross_matrix();
+        let g = if t2 < small() {
+            c::<T>(1.0 / 12.0) + t2 / c(720.0)
+        } else {
+            let t = t2.sqrt();
+            T::one() / t2 - (T::one() + t.cos()) / (c::<T>(2.0) * t * t.sin())
+        };
+        Matrix3::<T>::identity() + k * c::<T>(0.5) + k * k * g
+    }
+
+    type Q<T> = UnitQuaternion<T>;
+    type M<T> = Matrix3<T>;
+    type V<T> = Vector3<T>;
+
+    pub fn mul<T: RealField + Copy>(a: Q<T>, b: Q<T>) -> (Q<T>, M<T>, M<T>) {
+        (
+            a * b,
+            b.to_rotation_matrix().into_inner().transpose(),
+            M::identity(),
+        )
+    }
+    pub fn unit_inverse<T: RealField + Copy>(a: Q<T>) -> (Q<T>, M<T>) {
+        (a.conjugate(), -a.to_rotation_matrix().into_inner())
+    }
+    pub fn rotate<T: RealField + Copy>(a: Q<T>, p: V<T>) -> (V<T>, M<T>, M<T>) {
+        let r = a.to_rotation_matrix().into_inner();
+        (r * p, -(r * p.cross_matrix()), r)
+    }
+    pub fn rotate_inverse<T: RealField + Copy>(a: Q<T>, p: V<T>) -> (V<T>, M<T>, M<T>) {
+        let rt = a.to_rotation_matrix().into_inner().transpose();
+        let y = rt * p;
+        (y, y.cross_matrix(), rt)
+    }
+    pub fn from_rotation_vector<T: RealField + Copy>(p: V<T>) -> (Q<T>, M<T>) {
+        (Q::from_scaled_axis(p), jr(p))
+    }
+    pub fn to_rotation_vector<T: RealField + Copy>(a: Q<T>) -> (V<T>, M<T>) {
+        let phi = a.scaled_axis();
+        (phi, jr_inv(phi))
+    }
+    pub fn step<T: RealField + Copy>(a: Q<T>, w: V<T>, t: T) -> (Q<T>, M<T>, M<T>) {
+        let jw = a.to_rotation_matrix().into_inner().transpose() * jr(w * t) * t;
+        (Q::from_scaled_axis(w * t) * a, M::identity(), jw)
+    }
+    pub fn slerp_shortest<T: RealField + Copy>(a: Q<T>, b: Q<T>, t: T) -> (Q<T>, M<T>, M<T>, V<T>) {
+        let phi = (a.conjugate() * b).scaled_axis();
+        let jt = jr(phi * t);
+        let j1 = Q::from_scaled_axis(phi * t)
+            .to_rotation_matrix()
+            .into_inner()
+            .transpose()
+            - jt * jr_inv(-phi) * t;
+        let j2 = jt * jr_inv(phi) * t;
+        (a.slerp(&b, t), j1, j2, phi)
+    }
+}
+
+/// Panics unless the peers' hand-written Jacobians ([`glam_jacobians`], [`nalgebra_jacobians`])
+/// are ours within 1e-9 on the first inputs (f64, sv): the groups must compare the same work.
+fn same_jacobians(x: &Forms) {
+    use glam64_jacobians as g64;
+    use nalgebra_jacobians as nj;
+    let (sa, sb) = &x.sv64;
+    let (da, db, dp, dw, _) = &x.glam64;
+    let (na, nb, np, nw, _) = &x.na;
+    let gm = |m: DMat3| -> Vec<f64> { (0..9).map(|k| m.col(k % 3)[k / 3]).collect() };
+    let nm =
+        |m: nalgebra::Matrix3<f64>| -> Vec<f64> { (0..9).map(|k| m[(k / 3, k % 3)]).collect() };
+    let om = |m: [[f64; 3]; 3]| -> Vec<f64> { m.iter().flatten().copied().collect() };
+    let ov = |v: [f64; 3]| -> Vec<f64> { v.to_vec() };
+    let gv = |v: DVec3| -> Vec<f64> { v.to_array().to_vec() };
+    let nv = |v: Vector3<f64>| -> Vec<f64> { v.iter().copied().collect() };
+    let check = |what: &str, ours: Vec<Vec<f64>>, peers: [Vec<Vec<f64>>; 2]| {
+        for (peer, theirs) in ["glam", "nalgebra"].iter().zip(peers) {
+            for (a, b) in ours.iter().flatten().zip(theirs.iter().flatten()) {
+                assert!(
+                    (a - b).abs() <= 1e-9,
+                    "{what}: {peer}'s Jacobians are not ours"
+                );
+            }
+        }
+    };
+    for i in 0..16 {
+        let (a, b, p, w, t) = (sa[i], sb[i], x.p64[i], x.w64[i], x.t64[i]);
+        let (_, j1, j2) = sv::f64::mul_with_jacobians(a, b);
+        let (_, g1, g2) = g64::mul(da[i], db[i]);
+        let (_, n1, n2) = nj::mul(na[i], nb[i]);
+        check(
+            "mul",
+            vec![om(j1), om(j2)],
+            [vec![gm(g1), gm(g2)], vec![nm(n1), nm(n2)]],
+        );
+        let (_, j) = sv::f64::unit_inverse_with_jacobian(a);
+        let (_, g) = g64::unit_inverse(da[i]);
+        let (_, n) = nj::unit_inverse(na[i]);
+        check("unit_inverse", vec![om(j)], [vec![gm(g)], vec![nm(n)]]);
+        let (_, j1, j2) = sv::f64::rotate_with_jacobians(a, p);
+        let (_, g1, g2) = g64::rotate(da[i], dp[i]);
+        let (_, n1, n2) = nj::rotate(na[i], np[i]);
+        check(
+            "rotate",
+            vec![om(j1), om(j2)],
+            [vec![gm(g1), gm(g2)], vec![nm(n1), nm(n2)]],
+        );
+        let (_, j1, j2) = sv::f64::rotate_inverse_with_jacobians(a, p);
+        let (_, g1, g2) = g64::rotate_inverse(da[i], dp[i]);
+        let (_, n1, n2) = nj::rotate_inverse(na[i], np[i]);
+        check(
+            "rotate_inverse",
+            vec![om(j1), om(j2)],
+            [vec![gm(g1), gm(g2)], vec![nm(n1), nm(n2)]],
+        );
+        let (_, j) = sv::f64::from_rotation_vector_with_jacobian(p);
+        let (_, g) = g64::from_rotation_vector(dp[i]);
+        let (_, n) = nj::from_rotation_vector(np[i]);
+        check(
+            "from_rotation_vector",
+            vec![om(j)],
+            [vec![gm(g)], vec![nm(n)]],
+        );
+        let (_, j) = sv::f64::to_rotation_vector_with_jacobian(a);
+        let (_, g) = g64::to_rotation_vector(da[i]);
+        let (_, n) = nj::to_rotation_vector(na[i]);
+        check(
+            "to_rotation_vector",
+            vec![om(j)],
+            [vec![gm(g)], vec![nm(n)]],
+        );
+        let (_, j1, j2) = sv::f64::step_with_jacobians(a, w, t);
+        let (_, g1, g2) = g64::step(da[i], dw[i], t);
+        let (_, n1, n2) = nj::step(na[i], nw[i], t);
+        check(
+            "step",
+            vec![om(j1), om(j2)],
+            [vec![gm(g1), gm(g2)], vec![nm(n1), nm(n2)]],
+        );
+        let (_, j1, j2, jl) = sv::f64::slerp_shortest_with_jacobians(a, b, t);
+        let (_, g1, g2, gl) = g64::slerp_shortest(da[i], db[i], t);
+        let (_, n1, n2, nl) = nj::slerp_shortest(na[i], nb[i], t);
+        check(
+            "slerp_shortest",
+            vec![om(j1), om(j2), ov(jl)],
+            [vec![gm(g1), gm(g2), gv(gl)], vec![nm(n1), nm(n2), nv(nl)]],
+        );
+    }
+}
+
+/// The functions with Jacobians (`jacobians/<function>`), one call per element, against what a
+/// glam or nalgebra user pays today: the value and the textbook closed form of the Jacobians
+/// written with the library's matrices ([`glam_jacobians`], [`nalgebra_jacobians`]).
+fn bench_jacobians(c: &mut Criterion) {
+    use glam32_jacobians as g32;
+    use glam64_jacobians as g64;
+    use nalgebra_jacobians as nj;
+    let x = forms(&inputs(N, 11));
+    same_jacobians(&x);
+    let (ga, gb, gp, gw, _) = &x.glam32;
+    let (da, db, dp, dw, _) = &x.glam64;
+    let (na, nb, np, nw, _) = &x.na;
+    let (ma, mb, mp, mw, _) = &x.na32;
+
+    let mut g = group("jacobians/mul");
+    ours!(g, x, [a, b], |m, a, b, p, w, mm, t| m::mul_with_jacobians(
+        a, b
+    ));
+    run(&mut g, "glam_f32", take(|i| (ga[i], gb[i])), |(a, b)| {
+        g32::mul(a, b)
+    });
+    run(&mut g, "glam_f64", take(|i| (da[i], db[i])), |(a, b)| {
+        g64::mul(a, b)
+    });
+    run(
+        &mut g,
+        "nalgebra_f32",
+        take(|i| (ma[i], mb[i])),
+        |(a, b)| nj::mul(a, b),
+    );
+    run(
+        &mut g,
+        "nalgebra_f64",
+        take(|i| (na[i], nb[i])),
+        |(a, b)| nj::mul(a, b),
+    );
+    g.finish(c);
+
+    let mut g = group("jacobians/unit_inverse");
+    ours!(g, x, [a], |m, a, b, p, w, mm, t| {
+        m::unit_inverse_with_jacobian(a)
+    });
+    run(&mut g, "glam_f32", ga, g32::unit_inverse);
+    run(&mut g, "glam_f64", da, g64::unit_inverse);
+    run(&mut g, "nalgebra_f32", ma, nj::unit_inverse);
+    run(&mut g, "nalgebra_f64", na, nj::unit_inverse);
+    g.finish(c);
+
+    for (name, inverse) in [
+        ("jacobians/rotate", false),
+        ("jacobians/rotate_inverse", true),
+    ] {
+        let mut g = group(name);
+        if inverse {
+            ours!(g, x, [a, p], |m, a, b, p, w, mm, t| {
+                m::rotate_inverse_with_jacobians(a, p)
+            });
+        } else {
+            ours!(g, x, [a, p], |m, a, b, p, w, mm, t| {
+                m::rotate_with_jacobians(a, p)
+            });
+        }
+        let (f32g, f64g) = if inverse {
+            (
+                g32::rotate_inverse as fn(Quat, Vec3) -> _,
+                g64::rotate_inverse as fn(DQuat, DVec3) -> _,
+            )
+        } else {
+            (
+                g32::rotate as fn(Quat, Vec3) -> _,
+                g64::rotate as fn(DQuat, DVec3) -> _,
+            )
+        };
+        run(
+            &mut g,
+            "glam_f32",
+            take(|i| (ga[i], gp[i])),
+            move |(a, p)| f32g(a, p),
+        );
+        run(
+            &mut g,
+            "glam_f64",
+            take(|i| (da[i], dp[i])),
+            move |(a, p)| f64g(a, p),
+        );
+        if inverse {
+            run(
+                &mut g,
+                "nalgebra_f32",
+                take(|i| (ma[i], mp[i])),
+                |(a, p)| nj::rotate_inverse(a, p),
+            );
+            run(
+                &mut g,
+                "nalgebra_f64",
+                take(|i| (na[i], np[i])),
+                |(a, p)| nj::rotate_inverse(a, p),
+            );
+        } else {
+            run(
+                &mut g,
+                "nalgebra_f32",
+                take(|i| (ma[i], mp[i])),
+                |(a, p)| nj::rotate(a, p),
+            );
+            run(
+                &mut g,
+                "nalgebra_f64",
+                take(|i| (na[i], np[i])),
+                |(a, p)| nj::rotate(a, p),
+            );
+        }
+        g.finish(c);
+    }
+
+    let mut g = group("jacobians/from_rotation_vector");
+    ours!(g, x, [p], |m, a, b, p, w, mm, t| {
+        m::from_rotation_vector_with_jacobian(p)
+    });
+    run(&mut g, "glam_f32", gp, g32::from_rotation_vector);
+    run(&mut g, "glam_f64", dp, g64::from_rotation_vector);
+    run(&mut g, "nalgebra_f32", mp, nj::from_rotation_vector);
+    run(&mut g, "nalgebra_f64", np, nj::from_rotation_vector);
+    g.finish(c);
+
+    let mut g = group("jacobians/to_rotation_vector");
+    ours!(g, x, [a], |m, a, b, p, w, mm, t| {
+        m::to_rotation_vector_with_jacobian(a)
+    });
+    run(&mut g, "glam_f32", ga, g32::to_rotation_vector);
+    run(&mut g, "glam_f64", da, g64::to_rotation_vector);
+    run(&mut g, "nalgebra_f32", ma, nj::to_rotation_vector);
+    run(&mut g, "nalgebra_f64", na, nj::to_rotation_vector);
+    g.finish(c);
+
+    let mut g = group("jacobians/step");
+    ours!(g, x, [a, w, t], |m, a, b, p, w, mm, t| {
+        m::step_with_jacobians(a, w, t)
+    });
+    run(
+        &mut g,
+        "glam_f32",
+        take(|i| (ga[i], gw[i], x.t32[i])),
+        |(a, w, t)| g32::step(a, w, t),
+    );
+    run(
+        &mut g,
+        "glam_f64",
+        take(|i| (da[i], dw[i], x.t64[i])),
+        |(a, w, t)| g64::step(a, w, t),
+    );
+    run(
+        &mut g,
+        "nalgebra_f32",
+        take(|i| (ma[i], mw[i], x.t32[i])),
+        |(a, w, t)| nj::step(a, w, t),
+    );
+    run(
+        &mut g,
+        "nalgebra_f64",
+        take(|i| (na[i], nw[i], x.t64[i])),
+        |(a, w, t)| nj::step(a, w, t),
+    );
+    g.finish(c);
+
+    let mut g = group("jacobians/slerp_shortest");
+    ours!(g, x, [a, b, t], |m, a, b, p, w, mm, t| {
+        m::slerp_shortest_with_jacobians(a, b, t)
+    });
+    run(
+        &mut g,
+        "glam_f32",
+        take(|i| (ga[i], gb[i], x.t32[i])),
+        |(a, b, t)| g32::slerp_shortest(a, b, t),
+    );
+    run(
+        &mut g,
+        "glam_f64",
+        take(|i| (da[i], db[i], x.t64[i])),
+        |(a, b, t)| g64::slerp_shortest(a, b, t),
+    );
+    run(
+        &mut g,
+        "nalgebra_f32",
+        take(|i| (ma[i], mb[i], x.t32[i])),
+        |(a, b, t)| nj::slerp_shortest(a, b, t),
+    );
+    run(
+        &mut g,
+        "nalgebra_f64",
+        take(|i| (na[i], nb[i], x.t64[i])),
+        |(a, b, t)| nj::slerp_shortest(a, b, t),
+    );
+    g.finish(c);
+}
+
 /// The operations of [`bench_ops`] in plain loops over slices (`loop/<op>`): ours in the four
 /// modules, the peers in f32 and f64 where they have the operation.
 fn bench_loops(c: &mut Criterion) {
@@ -998,6 +1457,7 @@ pub fn measure(suffix: &'static str) {
     bench_ops(&mut c);
     bench_loops(&mut c);
     bench_batch(&mut c);
+    bench_jacobians(&mut c);
     bench_throughput(&mut c);
     match std::env::var("QUATSPEC_INTERLEAVED") {
         Err(_) => c.final_summary(),

@@ -5,8 +5,9 @@ Ratio = our median time / the fastest peer's median time in the same run: for f6
 and nalgebra UnitQuaternion<f64>, for f32 glam's SIMD Quat (and in the tables of the operations
 added later, of the plain loops and of the batch functions, nalgebra's UnitQuaternion<f32> too).
 <= 1.00 meets the goal. The tables: one call per element (`<op>` groups), the same operations
-in plain loops over slices (`loop/<op>`), the batch functions (`batch/<function>`), and the
-1,000,000-element loops (`throughput_1m`). A group that was not measured prints n/a.
+in plain loops over slices (`loop/<op>`), the batch functions (`batch/<function>`), the
+functions with Jacobians (`jacobians/<function>`), and the 1,000,000-element loops
+(`throughput_1m`). A group that was not measured prints n/a.
 
 `python3 generated/benches/ratios.py target/interleaved`: the same tables from the interleaved
 measurement (`QUATSPEC_INTERLEAVED=all cargo bench -p quatspec --bench ops`), which records
@@ -37,6 +38,8 @@ SPREAD_LIMIT = 1.15
 OPS = ["mul", "rotate", "rotate_inverse", "to_rotation_matrix", "from_rotation_matrix",
        "normalize", "slerp_shortest", "from_rotation_vector", "step", "integrate", "exp", "log"]
 NEW_OPS = ["to_rotation_vector", "pow", "slerp"]
+JACOBIANS = ["mul", "unit_inverse", "rotate", "rotate_inverse", "from_rotation_vector",
+             "to_rotation_vector", "step", "slerp_shortest"]
 BATCH = ["mul_slice", "rotate_slice", "rotate_many", "normalize_slice",
          "to_rotation_matrix_slice", "slerp_shortest_slice"]
 OURS = ["sv_f64", "vs_f64", "sv_f32", "vs_f32"]
@@ -203,6 +206,11 @@ for fn, peer, bar in [("mul_slice", "glam_f32", 0.5), ("rotate_slice", "glam_f32
     print(f"| {fn} | {ratio(ns(g, 'sv_f32'), p)} | {ratio(ns(g, 'vs_f32'), p)} | {glam} | {bar} |")
 print()
 
+call_table("Functions with Jacobians, one call per element (`jacobians/<function>`). Ratio = ours "
+           "/ what a user pays today: the value and the textbook closed form of the Jacobians "
+           "written with the peer's matrices, the faster of glam and nalgebra in each precision.",
+           JACOBIANS, prefix="jacobians/")
+
 print("| 1,000,000-element loop | vs f32 / glam f32 |")
 print("|---|---|")
 for op in ["mul", "rotate", "normalize"]:
@@ -231,7 +239,8 @@ if len(roots) > 1:
         values = [t for _, t in times]
         return max(values) / min(values), times
 
-    groups = OPS + NEW_OPS + ["loop/" + op for op in OPS + NEW_OPS] + ["batch/" + f for f in BATCH]
+    groups = (OPS + NEW_OPS + ["loop/" + op for op in OPS + NEW_OPS] + ["batch/" + f for f in BATCH]
+              + ["jacobians/" + f for f in JACOBIANS])
     missing = []
     for g in groups:
         if all(spread(g, c) is None for c in OURS + PEERS):
