@@ -80,12 +80,20 @@ pub(crate) fn tree(
 }
 
 impl Selection {
-    /// Whether the module holds entry `e`'s function: a public entry's where its name or its
-    /// checked variant's is selected, a literal form's where the table is.
+    /// Whether the module holds entry `e`'s function: a public entry's where its name, its
+    /// checked variant's or its function with Jacobians' is selected, a literal form's where
+    /// the table is.
     pub(crate) fn holds(&self, e: &Entry) -> bool {
         match e.kind {
             EntryKind::Public => {
-                self.names(&e.name) || e.checked.as_ref().is_some_and(|c| self.names(&c.name))
+                let jacobians = !e.jacobians.is_empty()
+                    && self.names(&quatspec_core::check::jacobians_name(
+                        &e.name,
+                        e.jacobians.len(),
+                    ));
+                self.names(&e.name)
+                    || e.checked.as_ref().is_some_and(|c| self.names(&c.name))
+                    || jacobians
             }
             EntryKind::Literal => self.table,
             _ => false,

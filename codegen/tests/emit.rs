@@ -576,7 +576,7 @@ fn a_spec_of_ones_own_is_emitted_from_its_file() {
     let dir = scratch("own_spec");
     let spec_path = dir.join("mine.qspec");
     let own = format!(
-        "{}\n/// Twice the rotation angle: q ⊗ q.\n#[row(6)]\npub fn square(q: Quat) -> Quat {{\n    mul(q, q)\n}}\n",
+        "{}\n/// Twice the rotation angle: q ⊗ q.\n#[row(6)]\n#[jacobians(q)]\npub fn square(q: Quat) -> Quat {{\n    mul(q, q)\n}}\n",
         quatspec_core::SPEC_SOURCE
     );
     std::fs::write(&spec_path, &own).expect("write spec");
@@ -592,10 +592,14 @@ fn a_spec_of_ones_own_is_emitted_from_its_file() {
             "--spec",
             &spec_arg,
             "--functions",
-            "square,rotate",
+            "square,square_with_jacobian,rotate",
         ],
     );
-    assert_eq!(public_functions(&src), ["rotate", "square"]);
+    // `#[jacobians(q)]` gives `square_with_jacobian`, derived from the spec.
+    assert_eq!(
+        public_functions(&src),
+        ["rotate", "square", "square_with_jacobian"]
+    );
     assert!(src.contains(&format!("spec sha256: {}", sha256_hex(own.as_bytes()))));
     assert!(src.contains(&format!("from {spec_arg}.")));
     assert!(src.contains("entry `square`"));
@@ -638,6 +642,19 @@ fn errors_are_reported_not_panicked() {
             ],
             2,
             "is a literal form of the table".into(),
+        ),
+        (
+            vec![
+                "emit",
+                "--lang",
+                "wgsl",
+                "--layout",
+                "vs",
+                "--functions",
+                "mul_with_jacobians",
+            ],
+            2,
+            "`mul_with_jacobians` in --functions has no WGSL form".into(),
         ),
         (
             vec!["emit", "--scalar", "f64"],
