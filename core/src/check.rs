@@ -8,7 +8,7 @@ mod signature;
 mod typecheck;
 
 use crate::error::{Pos, SpecError};
-use crate::model::{Checked, Claim, Entry, EntryKind, Spec, TExpr, TKind, Type};
+use crate::model::{Checked, Claim, Entry, EntryKind, Param, Spec, TExpr, TKind, Type};
 use crate::parse::{formula_text, source_text};
 use signature::{signature, Sig};
 use typecheck::Checker;
@@ -137,12 +137,7 @@ fn value_target(file: &str, sigs: &[Sig], s: &Sig, target: &str, pos: Pos) -> Re
             s.name
         ));
     }
-    let same = def.params.len() == s.params.len()
-        && def
-            .params
-            .iter()
-            .zip(&s.params)
-            .all(|(a, b)| a.name == b.name && a.ty == b.ty);
+    let same = same_params(&def.params, &s.params);
     if !same || def.ret != s.ret {
         return err(format!(
             "`{}` must take the parameters and return the type of `{target}`",
@@ -189,12 +184,7 @@ fn jacobian_target(
             s.name
         ));
     }
-    let same = def.params.len() == s.params.len()
-        && def
-            .params
-            .iter()
-            .zip(&s.params)
-            .all(|(a, b)| a.name == b.name && a.ty == b.ty);
+    let same = same_params(&def.params, &s.params);
     if !same {
         return err(format!(
             "`{}` must take the parameters of `{target}`",
@@ -221,6 +211,14 @@ fn jacobian_target(
         ));
     }
     Ok((d, p))
+}
+
+/// Whether two entries take the same parameters: names and types, in order.
+fn same_params(a: &[Param], b: &[Param]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| x.name == y.name && x.ty == y.ty)
 }
 
 /// The name of the function that returns `name`'s value and its Jacobians by `n` parameters:
@@ -353,13 +351,7 @@ fn implementations(file: &str, sigs: &[Sig], entries: &mut [Entry]) -> Result<()
                 entries[other].name
             ));
         }
-        let same_params = def.params.len() == imp.params.len()
-            && def
-                .params
-                .iter()
-                .zip(&imp.params)
-                .all(|(a, b)| a.name == b.name && a.ty == b.ty);
-        if !same_params || def.ret != imp.ret {
+        if !same_params(&def.params, &imp.params) || def.ret != imp.ret {
             let show = |e: &Entry| {
                 let ps: Vec<String> = e
                     .params
