@@ -121,24 +121,13 @@ pub(super) fn quarter_turn_rotation(spec: &Spec) -> Option<String> {
 /// The sentence with the spec's `to_rotation_matrix` of the quarter turn about `z`.
 pub(super) fn quarter_turn_matrix(spec: &Spec) -> Option<String> {
     let r = run(spec, "to_rotation_matrix", Type::Mat3, &[quarter_turn()])?;
-    let rows: Vec<String> = r
-        .chunks(3)
-        .map(|row| {
-            row.iter()
-                .map(|x| short(*x))
-                .collect::<Vec<_>>()
-                .join(" & ")
-        })
-        .collect();
     Some(format!(
         " Evaluated from the spec: the quarter turn about `z` above has {}.",
-        m(&format!(
-            "\\mathbf{{R}}(q) = \\begin{{bmatrix}} {} \\end{{bmatrix}}",
-            rows.join(" \\\\ ")
-        ))
+        m(&format!("\\mathbf{{R}}(q) = {}", matrix(&r)))
     ))
 }
 
+/// A 3x3 matrix, row-major `xs`, as a LaTeX `bmatrix`.
 fn matrix(xs: &[f64]) -> String {
     let rows: Vec<String> = xs
         .chunks(3)
