@@ -291,7 +291,14 @@ fn renders_both_tables_with_every_row_and_entry() {
         if let Some(c) = &e.checked {
             assert!(doc.contains(&format!("| `{}` | checked", c.name)));
         }
+        if !e.jacobians.is_empty() {
+            let name = quatspec_core::check::jacobians_name(&e.name, e.jacobians.len());
+            let row = format!("| `{name}` | `{}` with its Jacobian", e.name);
+            assert!(doc.contains(&row), "{row}");
+        }
     }
+    // No kind names an empty guard.
+    assert!(!doc.contains("unless $``$"));
     // Deterministic.
     assert_eq!(doc, conventions(&spec, None));
     // Every math span is closed and holds no backtick or pipe.

@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use quatspec_core::check::jacobians_name;
 use quatspec_core::layout::{Layout, COMPONENTS};
 use quatspec_core::model::{EntryKind, Spec};
 use quatspec_core::report::{Report, Status};
@@ -541,6 +542,15 @@ impl Doc<'_> {
                         Some(i) => format!("public, computed as `{}`", spec.entries[i].name),
                         None => "public".to_string(),
                     };
+                    (format!("`{name}`"), kind)
+                } else if name == jacobians_name(&e.name, e.jacobians.len()) {
+                    let by: Vec<String> = e
+                        .jacobians
+                        .iter()
+                        .map(|&p| format!("∂/∂{}", e.params[p].name))
+                        .collect();
+                    let plural = if by.len() == 1 { "" } else { "s" };
+                    let kind = format!("`{}` with its Jacobian{plural} {}", e.name, by.join(", "));
                     (format!("`{name}`"), kind)
                 } else {
                     let sv = latex::guard(spec, i, Layout::Sv).unwrap_or_default();
