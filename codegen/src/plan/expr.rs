@@ -3,6 +3,7 @@
 
 use quatspec_core::graph::{Id, Node};
 use quatspec_core::model::{CmpOp, Func, TypeConst};
+use quatspec_core::rational::Rational;
 
 use super::constants::{written, Written};
 use super::{Name, Planner};
@@ -187,7 +188,10 @@ impl Planner<'_> {
             },
             Node::Add(a, b) => PExpr::Arith(Arith::Add, self.sub(*a), self.sub(*b)),
             Node::Sub(a, b) => PExpr::Arith(Arith::Sub, self.sub(*a), self.sub(*b)),
-            Node::Mul(a, b) => PExpr::Arith(Arith::Mul, self.sub(*a), self.sub(*b)),
+            Node::Mul(a, b) => match self.doubled(*a, *b) {
+                Some(x) => PExpr::Arith(Arith::Add, Box::new(x.clone()), Box::new(x)),
+                None => PExpr::Arith(Arith::Mul, self.sub(*a), self.sub(*b)),
+            },
             Node::Div(a, b) => PExpr::Arith(Arith::Div, self.sub(*a), self.sub(*b)),
             // x == x and x != x, the tests for a number and for NaN.
             Node::Cmp(op @ (CmpOp::Eq | CmpOp::Ne), a, b) if a == b => PExpr::IsNan {
@@ -206,6 +210,21 @@ impl Planner<'_> {
                 self.g.node(id)
             ),
         }
+    }
+
+    /// For a product 2·x (either order) whose x is a name, x: the product is written x + x,
+    /// which is exact as the product is (the same bits for every x, infinities and NaN
+    /// included), needs no constant in a register, and lets the compiler pair the doublings
+    /// with the sums around them in one vector operation.
+    fn doubled(&self, a: Id, b: Id) -> Option<PExpr> {
+        let two = |id: Id| matches!(self.g.node(self.resolve(id)), Node::Const(r) if *r == Rational::int(2));
+        let x = match (two(a), two(b)) {
+            (true, false) => b,
+            (false, true) => a,
+            _ => return None,
+        };
+        let x = self.expr(x);
+        x.as_name().is_some().then_some(x)
     }
 
     /// The open-range test `(x, lo, hi)` (`open_range`), counted as `comparisons`.

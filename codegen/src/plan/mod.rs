@@ -336,4 +336,24 @@ mod tests {
         assert!(matches!(p.body.stmts.as_slice(), [PStmt::Let { .. }]));
         assert!(p.reads("t0") && !p.negated_comparison());
     }
+
+    #[test]
+    fn a_doubled_name_is_a_sum_and_a_doubled_expression_a_product() {
+        // 2·x is written x + x; 2·(x·y), whose x·y is written in place, stays a product
+        // (x·y + x·y would compute x·y twice).
+        let mut g = Graph::new();
+        let [x, y] = [0, 1].map(|i| g.input(0, i));
+        let two = g.constant(Rational::int(2));
+        let doubled = g.mul(two, x);
+        let xy = g.mul(x, y);
+        let doubled_product = g.mul(two, xy);
+        let params = [Param {
+            name: "v".into(),
+            ty: Type::Vec3,
+            pos: Default::default(),
+        }];
+        let ops = |root| plan(&g, &[root], &params, Layout::Sv, Scalar::F64).ops();
+        assert_eq!((ops(doubled).add, ops(doubled).mul), (1, 0));
+        assert_eq!((ops(doubled_product).add, ops(doubled_product).mul), (0, 2));
+    }
 }
