@@ -146,6 +146,14 @@ impl Graph {
         id
     }
 
+    /// Interns `n` as it is, without the rewrites of the constructors ([`Graph::neg`],
+    /// [`Graph::mul`], ..): for a pass of the code generator that writes a form the canonical
+    /// one is not, such as a product of a negation (`x·(-y)` where the constructors form
+    /// `-(x·y)`).
+    pub fn intern_as_written(&mut self, n: Node) -> Id {
+        self.intern(n)
+    }
+
     /// Whether `c·x` should be formed rather than `c·y`, for a power of two c and factors x, y:
     /// c goes with the factor behind fewer function calls and branches, so that the product by
     /// c does not wait for the other (step's (h/4)·‖ω‖ rather than (‖ω‖/4)·h); between factors

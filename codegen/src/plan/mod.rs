@@ -9,6 +9,9 @@
 //! (`hoist.rs`), so that no branch is planned twice, except in the out-of-line arm of an
 //! `unlikely` branch, which keeps what it shares with the likely one rather than put it on the
 //! likely path (so a chain of such branches still doubles its code per level).
+//!
+//! Before that, a polynomial body may have its negations moved onto factors that are negated
+//! anyway (`signs.rs`), which the graph's canonical form does not do.
 
 mod cold;
 mod constants;
@@ -18,6 +21,7 @@ mod facts;
 mod hoist;
 mod range;
 mod schedule;
+mod signs;
 
 use std::collections::BTreeSet;
 use std::rc::Rc;
@@ -180,6 +184,12 @@ pub fn plan_bound(
     scalar: Scalar,
     bound: &[(Id, Name)],
 ) -> Plan {
+    // Nodes bound by the caller are named by their ids, which a rewritten body would not keep.
+    let placed = bound.is_empty().then(|| signs::place(g, outputs)).flatten();
+    let (g, outputs) = match &placed {
+        Some((g, outputs)) => (g, &outputs[..]),
+        None => (g, outputs),
+    };
     let mut p = Planner::new(g, scalar);
     p.names.extend(bound.iter().cloned());
     // Every component named first; once the body is planned, those it reads are unpacked.
