@@ -137,7 +137,24 @@ def call_table(title, ops, prefix=""):
     print()
 
 
+def machine():
+    """The CPU this script runs on (the machine of the run, when run beside it), from
+    /proc/cpuinfo: its name, family and model, and how many logical CPUs the system has."""
+    try:
+        text = pathlib.Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return "unknown (no /proc/cpuinfo)"
+    first = {}
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        first.setdefault(key.strip(), value.strip())
+    cpus = sum(1 for line in text.splitlines() if line.startswith("processor"))
+    return (f"{first.get('model name', 'unknown')}, family {first.get('cpu family', '?')} "
+            f"model {first.get('model', '?')}, {cpus} logical CPUs")
+
+
 versions = lock_versions(["glam", "nalgebra"])
+print(f"Machine (/proc/cpuinfo): {machine()}.")
 print(f"Peers (Cargo.lock): glam {versions['glam']}, nalgebra {versions['nalgebra']}.")
 print("Times from " + ", ".join(str(r) for r in roots)
       + (" (each contender's fastest over them)." if len(roots) > 1 else "."))
