@@ -1,4 +1,5 @@
-//! The functions with Jacobians (`name_with_jacobians`) of the four generated modules: each
+//! The functions with Jacobians (`name_with_jacobians`) of an implementation of the API (the
+//! four generated modules, a peer's adapter, a user's own; `Api`'s optional functions): each
 //! Jacobian against central differences on the manifold in f64, in the regimes where Jacobians
 //! go wrong (the identity and its negation, 1e-8 from it, random unit inputs, within 1e-6 of a
 //! half turn, and each function's singular arguments: φ = 0 and tiny φ, ω = 0, q₂ = ±q₁, λ = 0
@@ -11,6 +12,7 @@
 use quatspec_core::{Layout, Type};
 
 use crate::cases::Rng;
+use crate::code::{self, Api, SvF32, SvF64, VsF32, VsF64};
 use crate::{Check, Counterexample, Input, Options, Scalar, Status, Subject};
 
 /// A value's kind: how it is perturbed and compared.
@@ -281,153 +283,132 @@ fn singular(c: &Case, rng: &mut Draw) -> Vec<(String, Vec<Vec<f64>>, Step)> {
     out
 }
 
-/// The cases of one module, adapted to mathematical order; `$sv` says the layout.
-macro_rules! cases {
-    ($m:path, $t:ty, $sv:expr) => {{
-        use $m as g;
-        fn q(x: &[f64]) -> [$t; 4] {
-            let x = x.iter().map(|v| *v as $t).collect::<Vec<$t>>();
-            if $sv {
-                [x[0], x[1], x[2], x[3]]
-            } else {
-                [x[1], x[2], x[3], x[0]]
-            }
-        }
-        fn uq(x: [$t; 4]) -> Vec<f64> {
-            let x = x.map(f64::from);
-            if $sv {
-                x.to_vec()
-            } else {
-                vec![x[3], x[0], x[1], x[2]]
-            }
-        }
-        fn v(x: &[f64]) -> [$t; 3] {
-            [x[0] as $t, x[1] as $t, x[2] as $t]
-        }
-        fn uv(x: [$t; 3]) -> Vec<f64> {
-            x.map(f64::from).to_vec()
-        }
-        fn um(m: [[$t; 3]; 3]) -> Vec<f64> {
-            m.iter().flatten().map(|x| f64::from(*x)).collect()
-        }
-        use Kind::*;
-        vec![
-            Case {
-                name: "mul_with_jacobians",
-                params: vec![Q, Q],
-                ret: Q,
-                by: vec![0, 1],
-                value: Box::new(|a| uq(g::mul(q(&a[0]), q(&a[1])))),
-                with: Box::new(|a| {
-                    let (y, ja, jb) = g::mul_with_jacobians(q(&a[0]), q(&a[1]));
-                    (uq(y), vec![um(ja), um(jb)])
-                }),
-            },
-            Case {
-                name: "unit_inverse_with_jacobian",
-                params: vec![Q],
-                ret: Q,
-                by: vec![0],
-                value: Box::new(|a| uq(g::unit_inverse(q(&a[0])))),
-                with: Box::new(|a| {
-                    let (y, j) = g::unit_inverse_with_jacobian(q(&a[0]));
-                    (uq(y), vec![um(j)])
-                }),
-            },
-            Case {
-                name: "rotate_with_jacobians",
-                params: vec![Q, V],
-                ret: V,
-                by: vec![0, 1],
-                value: Box::new(|a| uv(g::rotate(q(&a[0]), v(&a[1])))),
-                with: Box::new(|a| {
-                    let (y, jq, jp) = g::rotate_with_jacobians(q(&a[0]), v(&a[1]));
-                    (uv(y), vec![um(jq), um(jp)])
-                }),
-            },
-            Case {
-                name: "rotate_inverse_with_jacobians",
-                params: vec![Q, V],
-                ret: V,
-                by: vec![0, 1],
-                value: Box::new(|a| uv(g::rotate_inverse(q(&a[0]), v(&a[1])))),
-                with: Box::new(|a| {
-                    let (y, jq, jp) = g::rotate_inverse_with_jacobians(q(&a[0]), v(&a[1]));
-                    (uv(y), vec![um(jq), um(jp)])
-                }),
-            },
-            Case {
-                name: "from_rotation_vector_with_jacobian",
-                params: vec![V],
-                ret: Q,
-                by: vec![0],
-                value: Box::new(|a| uq(g::from_rotation_vector(v(&a[0])))),
-                with: Box::new(|a| {
-                    let (y, j) = g::from_rotation_vector_with_jacobian(v(&a[0]));
-                    (uq(y), vec![um(j)])
-                }),
-            },
-            Case {
-                name: "to_rotation_vector_with_jacobian",
-                params: vec![Q],
-                ret: V,
-                by: vec![0],
-                value: Box::new(|a| uv(g::to_rotation_vector(q(&a[0])))),
-                with: Box::new(|a| {
-                    let (y, j) = g::to_rotation_vector_with_jacobian(q(&a[0]));
-                    (uv(y), vec![um(j)])
-                }),
-            },
-            Case {
-                name: "step_with_jacobians",
-                params: vec![Q, V, S],
-                ret: Q,
-                by: vec![0, 1],
-                value: Box::new(|a| uq(g::step(q(&a[0]), v(&a[1]), a[2][0] as $t))),
-                with: Box::new(|a| {
-                    let (y, jq, jw) = g::step_with_jacobians(q(&a[0]), v(&a[1]), a[2][0] as $t);
-                    (uq(y), vec![um(jq), um(jw)])
-                }),
-            },
-            Case {
-                name: "slerp_shortest_with_jacobians",
-                params: vec![Q, Q, S],
-                ret: Q,
-                by: vec![0, 1, 2],
-                value: Box::new(|a| uq(g::slerp_shortest(q(&a[0]), q(&a[1]), a[2][0] as $t))),
-                with: Box::new(|a| {
-                    let (y, j1, j2, jl) =
-                        g::slerp_shortest_with_jacobians(q(&a[0]), q(&a[1]), a[2][0] as $t);
-                    (uq(y), vec![um(j1), um(j2), uv(jl)])
-                }),
-            },
-        ]
-    }};
+/// The functions with Jacobians of implementation `A`, adapted to mathematical order: the
+/// arguments stored in A's layout and rounded to its scalar type, the results read back.
+pub fn cases<A: Api>() -> Vec<Case> {
+    fn q<A: Api>(x: &[f64]) -> code::Q {
+        code::store::<A>([x[0], x[1], x[2], x[3]])
+    }
+    fn uq<A: Api>(y: code::Q) -> Vec<f64> {
+        code::math::<A>(&y).to_vec()
+    }
+    fn v<A: Api>(x: &[f64]) -> code::V {
+        [x[0], x[1], x[2]].map(A::round)
+    }
+    fn s<A: Api>(x: &[f64]) -> f64 {
+        A::round(x[0])
+    }
+    fn um(m: code::M3) -> Vec<f64> {
+        m.iter().flatten().copied().collect()
+    }
+    use Kind::*;
+    vec![
+        Case {
+            name: "mul_with_jacobians",
+            params: vec![Q, Q],
+            ret: Q,
+            by: vec![0, 1],
+            value: Box::new(|a| uq::<A>(A::mul(q::<A>(&a[0]), q::<A>(&a[1])))),
+            with: Box::new(|a| {
+                let (y, ja, jb) = A::mul_with_jacobians(q::<A>(&a[0]), q::<A>(&a[1]));
+                (uq::<A>(y), vec![um(ja), um(jb)])
+            }),
+        },
+        Case {
+            name: "unit_inverse_with_jacobian",
+            params: vec![Q],
+            ret: Q,
+            by: vec![0],
+            value: Box::new(|a| uq::<A>(A::unit_inverse(q::<A>(&a[0])))),
+            with: Box::new(|a| {
+                let (y, j) = A::unit_inverse_with_jacobian(q::<A>(&a[0]));
+                (uq::<A>(y), vec![um(j)])
+            }),
+        },
+        Case {
+            name: "rotate_with_jacobians",
+            params: vec![Q, V],
+            ret: V,
+            by: vec![0, 1],
+            value: Box::new(|a| A::rotate(q::<A>(&a[0]), v::<A>(&a[1])).to_vec()),
+            with: Box::new(|a| {
+                let (y, jq, jp) = A::rotate_with_jacobians(q::<A>(&a[0]), v::<A>(&a[1]));
+                (y.to_vec(), vec![um(jq), um(jp)])
+            }),
+        },
+        Case {
+            name: "rotate_inverse_with_jacobians",
+            params: vec![Q, V],
+            ret: V,
+            by: vec![0, 1],
+            value: Box::new(|a| A::rotate_inverse(q::<A>(&a[0]), v::<A>(&a[1])).to_vec()),
+            with: Box::new(|a| {
+                let (y, jq, jp) = A::rotate_inverse_with_jacobians(q::<A>(&a[0]), v::<A>(&a[1]));
+                (y.to_vec(), vec![um(jq), um(jp)])
+            }),
+        },
+        Case {
+            name: "from_rotation_vector_with_jacobian",
+            params: vec![V],
+            ret: Q,
+            by: vec![0],
+            value: Box::new(|a| uq::<A>(A::from_rotation_vector(v::<A>(&a[0])))),
+            with: Box::new(|a| {
+                let (y, j) = A::from_rotation_vector_with_jacobian(v::<A>(&a[0]));
+                (uq::<A>(y), vec![um(j)])
+            }),
+        },
+        Case {
+            name: "to_rotation_vector_with_jacobian",
+            params: vec![Q],
+            ret: V,
+            by: vec![0],
+            value: Box::new(|a| A::to_rotation_vector(q::<A>(&a[0])).to_vec()),
+            with: Box::new(|a| {
+                let (y, j) = A::to_rotation_vector_with_jacobian(q::<A>(&a[0]));
+                (y.to_vec(), vec![um(j)])
+            }),
+        },
+        Case {
+            name: "step_with_jacobians",
+            params: vec![Q, V, S],
+            ret: Q,
+            by: vec![0, 1],
+            value: Box::new(|a| uq::<A>(A::step(q::<A>(&a[0]), v::<A>(&a[1]), s::<A>(&a[2])))),
+            with: Box::new(|a| {
+                let (y, jq, jw) =
+                    A::step_with_jacobians(q::<A>(&a[0]), v::<A>(&a[1]), s::<A>(&a[2]));
+                (uq::<A>(y), vec![um(jq), um(jw)])
+            }),
+        },
+        Case {
+            name: "slerp_shortest_with_jacobians",
+            params: vec![Q, Q, S],
+            ret: Q,
+            by: vec![0, 1, 2],
+            value: Box::new(|a| {
+                uq::<A>(A::slerp_shortest(
+                    q::<A>(&a[0]),
+                    q::<A>(&a[1]),
+                    s::<A>(&a[2]),
+                ))
+            }),
+            with: Box::new(|a| {
+                let (y, j1, j2, jl) =
+                    A::slerp_shortest_with_jacobians(q::<A>(&a[0]), q::<A>(&a[1]), s::<A>(&a[2]));
+                (uq::<A>(y), vec![um(j1), um(j2), jl.to_vec()])
+            }),
+        },
+    ]
 }
 
 /// The cases of the four modules, `(layout, scalar, cases)`.
 pub fn modules() -> Vec<(Layout, Scalar, Vec<Case>)> {
     vec![
-        (
-            Layout::Sv,
-            Scalar::F64,
-            cases!(quatspec::sv::f64, f64, true),
-        ),
-        (
-            Layout::Sv,
-            Scalar::F32,
-            cases!(quatspec::sv::f32, f32, true),
-        ),
-        (
-            Layout::Vs,
-            Scalar::F64,
-            cases!(quatspec::vs::f64, f64, false),
-        ),
-        (
-            Layout::Vs,
-            Scalar::F32,
-            cases!(quatspec::vs::f32, f32, false),
-        ),
+        (Layout::Sv, Scalar::F64, cases::<SvF64>()),
+        (Layout::Sv, Scalar::F32, cases::<SvF32>()),
+        (Layout::Vs, Scalar::F64, cases::<VsF64>()),
+        (Layout::Vs, Scalar::F32, cases::<VsF32>()),
     ]
 }
 
@@ -503,7 +484,33 @@ pub fn checks_of(
         let (mut n, mut failures, mut worst) = (0, 0, 0.0f64);
         let mut cex = None;
         let mut first: Option<String> = None;
-        for (regime, args, step) in arguments(c, opts.seed ^ (k as u64 + 1), random) {
+        let all = arguments(c, opts.seed ^ (k as u64 + 1), random);
+        // A function the implementation left out: the check says nothing of it.
+        code::take_missing_calls();
+        let _ = ((c.value)(&all[0].1), (c.with)(&all[0].1));
+        let missing = code::take_missing_calls();
+        if !missing.is_empty() {
+            out.push(Check {
+                row: row(c.name),
+                layout,
+                scalar,
+                subject: Subject::Code,
+                name: c.name.to_string(),
+                accuracy: false,
+                claim: format!("{}: the value and the Jacobians (not implemented)", c.name),
+                status: Status::NotApplicable,
+                cases: all.len(),
+                undefined: all.len(),
+                failures: 0,
+                max_error: 0.0,
+                tolerance: 0.0,
+                counterexample: None,
+                holds_when: None,
+                missing: missing.into_iter().map(String::from).collect(),
+            });
+            continue;
+        }
+        for (regime, args, step) in all {
             n += 1;
             let (value, jacs) = (c.with)(&args);
             let miss = match reference {
@@ -616,19 +623,25 @@ pub fn checks_of(
     out
 }
 
+/// The checks of implementation `A`: in f64 against the differences, in f32 against the
+/// Jacobians of the generated f64 module (which do not depend on the layout). A function `A`
+/// leaves out gives a check that is not applicable.
+pub fn checks_for<A: Api>(opts: &Options) -> Vec<Check> {
+    let reference = (A::SCALAR == Scalar::F32).then(cases::<SvF64>);
+    checks_of(
+        A::LAYOUT,
+        A::SCALAR,
+        &cases::<A>(),
+        reference.as_deref(),
+        opts,
+    )
+}
+
 /// The checks of the four modules.
 pub fn checks(opts: &Options) -> Vec<Check> {
-    let mut out = Vec::new();
-    let modules = modules();
-    for (layout, scalar, cases) in &modules {
-        let reference = match scalar {
-            Scalar::F32 => modules
-                .iter()
-                .find(|(l, s, _)| l == layout && *s == Scalar::F64)
-                .map(|(_, _, c)| c.as_slice()),
-            _ => None,
-        };
-        out.extend(checks_of(*layout, *scalar, cases, reference, opts));
-    }
+    let mut out = checks_for::<SvF64>(opts);
+    out.extend(checks_for::<SvF32>(opts));
+    out.extend(checks_for::<VsF64>(opts));
+    out.extend(checks_for::<VsF32>(opts));
     out
 }

@@ -1,7 +1,9 @@
 //! The audit's checks of the functions with Jacobians (`quatspec_verify::jacobians`), with fewer
 //! cases: all pass on the four generated modules, and they fail on wrong Jacobians.
 
-use quatspec_verify::jacobians::{arguments, checks, checks_of, differences, modules, Case, WIDE};
+use quatspec_verify::jacobians::{
+    arguments, checks, checks_for, checks_of, differences, modules, Case, WIDE,
+};
 use quatspec_verify::{Options, Status};
 
 fn few() -> Options {
@@ -103,4 +105,58 @@ fn the_left_perturbation_is_rejected() {
         tried += 1;
     }
     assert_eq!(tried, 4);
+}
+
+/// A user's implementation: the generated `sv::f64` for `mul` and `unit_inverse`, with its
+/// own ∂(a ⊗ b)/∂a, R(b) where R(b)ᵀ is right (a slip between the two perturbations), and no
+/// other function with Jacobians.
+struct Users;
+
+impl quatspec_verify::code::Api for Users {
+    const NAME: &'static str = "a user's implementation";
+    const SCALAR: quatspec_verify::Scalar = quatspec_verify::Scalar::F64;
+    const LAYOUT: quatspec_core::Layout = quatspec_core::Layout::Sv;
+    fn mul(a: Q, b: Q) -> Q {
+        quatspec::sv::f64::mul(a, b)
+    }
+    fn mul_with_jacobians(a: Q, b: Q) -> (Q, M3, M3) {
+        let (y, _, jb) = quatspec::sv::f64::mul_with_jacobians(a, b);
+        (y, quatspec::sv::f64::to_rotation_matrix(b), jb)
+    }
+    fn unit_inverse(q: Q) -> Q {
+        quatspec::sv::f64::unit_inverse(q)
+    }
+    fn unit_inverse_with_jacobian(q: Q) -> (Q, M3) {
+        quatspec::sv::f64::unit_inverse_with_jacobian(q)
+    }
+}
+
+use quatspec_verify::code::{M3, Q};
+
+#[test]
+fn a_users_implementation_is_checked_and_what_it_leaves_out_is_not_applicable() {
+    let found = checks_for::<Users>(&few());
+    assert_eq!(found.len(), 8);
+    let status = |name: &str| {
+        let c = found.iter().find(|c| c.name == name).expect(name);
+        (c.status, c.missing.clone())
+    };
+    assert_eq!(status("mul_with_jacobians").0, Status::Failed);
+    assert_eq!(status("unit_inverse_with_jacobian").0, Status::Passed);
+    let (s, missing) = status("rotate_with_jacobians");
+    assert_eq!(s, Status::NotApplicable);
+    assert!(
+        missing.contains(&"rotate_with_jacobians".to_string()),
+        "{missing:?}"
+    );
+}
+
+#[test]
+fn a_peer_without_jacobians_has_every_check_not_applicable() {
+    let found = checks_for::<quatspec_verify::adapters::GlamF64>(&few());
+    assert_eq!(found.len(), 8);
+    for c in &found {
+        assert_eq!(c.status, Status::NotApplicable, "{}", c.name);
+        assert!(c.missing.contains(&c.name), "{}: {:?}", c.name, c.missing);
+    }
 }

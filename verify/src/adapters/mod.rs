@@ -9,6 +9,7 @@ pub use self::glam::{GlamF32, GlamF64};
 pub use self::nalgebra::{NalgebraF32, NalgebraF64};
 
 use crate::code::{self, Api};
+use crate::jacobians;
 use crate::{Check, Options};
 
 /// The implementations `--impl` audits, by the name it takes.
@@ -24,21 +25,26 @@ pub struct Audited {
     pub ours: Vec<Check>,
 }
 
-/// The conventions probe, then every check of the code, on `A` and on the generated module
-/// of its layout and scalar type.
+/// The conventions probe, then every check of the code and of the functions with Jacobians,
+/// on `A` and on the generated module of its layout and scalar type.
 pub fn audit_impl<A: Api>(opts: &Options) -> Audited {
     use quatspec_core::report::Scalar;
     use quatspec_core::Layout;
+    fn all<B: Api>(opts: &Options) -> Vec<Check> {
+        let mut out = code::checks_of::<B>(opts);
+        out.extend(jacobians::checks_for::<B>(opts));
+        out
+    }
     let ours = match (A::LAYOUT, A::SCALAR) {
-        (Layout::Sv, Scalar::F32) => code::checks_of::<code::SvF32>(opts),
-        (Layout::Vs, Scalar::F32) => code::checks_of::<code::VsF32>(opts),
-        (Layout::Sv, _) => code::checks_of::<code::SvF64>(opts),
-        (Layout::Vs, _) => code::checks_of::<code::VsF64>(opts),
+        (Layout::Sv, Scalar::F32) => all::<code::SvF32>(opts),
+        (Layout::Vs, Scalar::F32) => all::<code::VsF32>(opts),
+        (Layout::Sv, _) => all::<code::SvF64>(opts),
+        (Layout::Vs, _) => all::<code::VsF64>(opts),
     };
     Audited {
         name: A::NAME,
         convention: crate::convention::detect::<A>(),
-        checks: code::checks_of::<A>(opts),
+        checks: all::<A>(opts),
         ours,
     }
 }

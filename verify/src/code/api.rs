@@ -42,6 +42,24 @@ impl<T: Absent, const N: usize> Absent for [T; N] {
     }
 }
 
+impl<A: Absent, B: Absent> Absent for (A, B) {
+    fn absent() -> (A, B) {
+        (A::absent(), B::absent())
+    }
+}
+
+impl<A: Absent, B: Absent, C: Absent> Absent for (A, B, C) {
+    fn absent() -> (A, B, C) {
+        (A::absent(), B::absent(), C::absent())
+    }
+}
+
+impl<A: Absent, B: Absent, C: Absent, D: Absent> Absent for (A, B, C, D) {
+    fn absent() -> (A, B, C, D) {
+        (A::absent(), B::absent(), C::absent(), D::absent())
+    }
+}
+
 impl<T> Absent for Option<T> {
     fn absent() -> Option<T> {
         None
@@ -61,7 +79,7 @@ fn missing<R: Absent>(name: &'static str) -> R {
 
 /// The functions left out that were called on this thread since the last call, in the order
 /// of their first call; the record is cleared.
-pub(super) fn take_missing() -> Vec<&'static str> {
+pub(crate) fn take_missing() -> Vec<&'static str> {
     MISSING.with(|m| std::mem::take(&mut *m.borrow_mut()))
 }
 
@@ -265,6 +283,45 @@ pub trait Api: 'static {
     fn slerp_shortest(q1: Q, q2: Q, lambda: f64) -> Q {
         missing("slerp_shortest")
     }
+
+    // The functions with Jacobians: the value, then the Jacobian by each parameter named, in
+    // the right (local) perturbation of CONVENTIONS.md ("Jacobians"): a quaternion argument q
+    // moves to q ⊗ exp(δ/2), a quaternion result y is compared as 2 log(y* ⊗ y'), vectors and
+    // scalars in coordinates. A Jacobian is row-major, a row per coordinate of the result; by a
+    // scalar it is a vector. They do not depend on the storage order.
+
+    /// mul(a, b) with ∂/∂a and ∂/∂b.
+    fn mul_with_jacobians(a: Q, b: Q) -> (Q, M3, M3) {
+        missing("mul_with_jacobians")
+    }
+    /// unit_inverse(q) with ∂/∂q.
+    fn unit_inverse_with_jacobian(q: Q) -> (Q, M3) {
+        missing("unit_inverse_with_jacobian")
+    }
+    /// rotate(q, p) with ∂/∂q and ∂/∂p.
+    fn rotate_with_jacobians(q: Q, p: V) -> (V, M3, M3) {
+        missing("rotate_with_jacobians")
+    }
+    /// rotate_inverse(q, p) with ∂/∂q and ∂/∂p.
+    fn rotate_inverse_with_jacobians(q: Q, p: V) -> (V, M3, M3) {
+        missing("rotate_inverse_with_jacobians")
+    }
+    /// from_rotation_vector(φ) with ∂/∂φ, the right Jacobian J_r(φ).
+    fn from_rotation_vector_with_jacobian(phi: V) -> (Q, M3) {
+        missing("from_rotation_vector_with_jacobian")
+    }
+    /// to_rotation_vector(q) with ∂/∂q.
+    fn to_rotation_vector_with_jacobian(q: Q) -> (V, M3) {
+        missing("to_rotation_vector_with_jacobian")
+    }
+    /// step(q, ω, h) with ∂/∂q and ∂/∂ω.
+    fn step_with_jacobians(q: Q, omega: V, h: f64) -> (Q, M3, M3) {
+        missing("step_with_jacobians")
+    }
+    /// slerp_shortest(q1, q2, λ) with ∂/∂q1, ∂/∂q2 and ∂/∂λ.
+    fn slerp_shortest_with_jacobians(q1: Q, q2: Q, lambda: f64) -> (Q, M3, M3, V) {
+        missing("slerp_shortest_with_jacobians")
+    }
 }
 
 macro_rules! api {
@@ -386,6 +443,43 @@ macro_rules! api {
                     <$t>::from64(lambda),
                 ))
             }
+            fn mul_with_jacobians(a: Q, b: Q) -> (Q, M3, M3) {
+                let (y, ja, jb) = quatspec::$l::$t::mul_with_jacobians(dn(a), dn(b));
+                (up(y), up3x3(ja), up3x3(jb))
+            }
+            fn unit_inverse_with_jacobian(q: Q) -> (Q, M3) {
+                let (y, j) = quatspec::$l::$t::unit_inverse_with_jacobian(dn(q));
+                (up(y), up3x3(j))
+            }
+            fn rotate_with_jacobians(q: Q, p: V) -> (V, M3, M3) {
+                let (y, jq, jp) = quatspec::$l::$t::rotate_with_jacobians(dn(q), dn(p));
+                (up(y), up3x3(jq), up3x3(jp))
+            }
+            fn rotate_inverse_with_jacobians(q: Q, p: V) -> (V, M3, M3) {
+                let (y, jq, jp) = quatspec::$l::$t::rotate_inverse_with_jacobians(dn(q), dn(p));
+                (up(y), up3x3(jq), up3x3(jp))
+            }
+            fn from_rotation_vector_with_jacobian(phi: V) -> (Q, M3) {
+                let (y, j) = quatspec::$l::$t::from_rotation_vector_with_jacobian(dn(phi));
+                (up(y), up3x3(j))
+            }
+            fn to_rotation_vector_with_jacobian(q: Q) -> (V, M3) {
+                let (y, j) = quatspec::$l::$t::to_rotation_vector_with_jacobian(dn(q));
+                (up(y), up3x3(j))
+            }
+            fn step_with_jacobians(q: Q, omega: V, h: f64) -> (Q, M3, M3) {
+                let (y, jq, jw) =
+                    quatspec::$l::$t::step_with_jacobians(dn(q), dn(omega), <$t>::from64(h));
+                (up(y), up3x3(jq), up3x3(jw))
+            }
+            fn slerp_shortest_with_jacobians(q1: Q, q2: Q, lambda: f64) -> (Q, M3, M3, V) {
+                let (y, j1, j2, jl) = quatspec::$l::$t::slerp_shortest_with_jacobians(
+                    dn(q1),
+                    dn(q2),
+                    <$t>::from64(lambda),
+                );
+                (up(y), up3x3(j1), up3x3(j2), up(jl))
+            }
         }
     };
 }
@@ -428,7 +522,7 @@ pub(super) fn store_exact<A: Api>(m: Q) -> Q {
 }
 
 /// The mathematical components `[s, x, y, z]` of a quaternion stored in `A`'s layout.
-pub(super) fn math<A: Api>(q: &Q) -> Q {
+pub(crate) fn math<A: Api>(q: &Q) -> Q {
     let l = A::LAYOUT;
     [
         q[l.storage_of(0)],

@@ -19,6 +19,7 @@ mod rows;
 mod runner;
 pub mod strategies;
 
+pub(crate) use api::{math, store};
 pub use api::{Absent, Api, Module, SvF32, SvF64, VsF32, VsF64, M3, M4, Q, V};
 pub use error_model::Compared;
 pub(crate) use reference::rotation_matrix_of;
@@ -30,7 +31,7 @@ pub fn take_missing_calls() -> Vec<&'static str> {
 }
 
 use crate::{Check, Options};
-use api::{round3, store};
+use api::round3;
 use rows::{
     angular_velocity_round_trip, mul_norm, rotation_matrix_round_trip, slerp_constant_rate,
 };
