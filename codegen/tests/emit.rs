@@ -644,19 +644,6 @@ fn errors_are_reported_not_panicked() {
             "is a literal form of the table".into(),
         ),
         (
-            vec![
-                "emit",
-                "--lang",
-                "wgsl",
-                "--layout",
-                "vs",
-                "--functions",
-                "mul_with_jacobians",
-            ],
-            2,
-            "`mul_with_jacobians` in --functions has no WGSL form".into(),
-        ),
-        (
             vec!["emit", "--scalar", "f64"],
             2,
             "needs `--layout sv`".into(),

@@ -46,6 +46,12 @@ fn the_wgsl_output_validates_with_naga_with_every_function() {
         for e in spec.entries.iter().filter(|e| e.kind == EntryKind::Public) {
             let mut wanted = vec![e.name.clone()];
             wanted.extend(e.checked.as_ref().map(|c| c.name.clone()));
+            if !e.jacobians.is_empty() {
+                wanted.push(quatspec_core::check::jacobians_name(
+                    &e.name,
+                    e.jacobians.len(),
+                ));
+            }
             for w in wanted {
                 let n = format!("{prefix}{w}");
                 assert!(names.contains(&n.as_str()), "{} lacks {n}", layout.name());

@@ -413,17 +413,6 @@ fn emit(opts: &Options, args: &[String]) -> Result<(), Failure> {
     if let Some(wanted) = &opts.functions {
         let mut errors = Vec::new();
         for n in wanted {
-            let with_jacobians = spec.entries.iter().any(|e| {
-                !e.jacobians.is_empty()
-                    && quatspec_core::check::jacobians_name(&e.name, e.jacobians.len()) == *n
-            });
-            if lang == Lang::Wgsl && with_jacobians {
-                errors.push(format!(
-                    "`{n}` in --functions has no WGSL form: the functions with Jacobians are \
-                     written in Rust and C"
-                ));
-                continue;
-            }
             if known.contains(n) {
                 continue;
             }

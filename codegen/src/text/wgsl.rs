@@ -8,7 +8,7 @@ use std::fmt::Write;
 use quatspec_core::layout::Layout;
 use quatspec_core::model::{Entry, EntryKind, Func, Spec, Type};
 
-use crate::docs::{checked_doc, function_doc, Target};
+use crate::docs::{checked_doc, function_doc, jacobians_doc, Target};
 use crate::function::EntryGraphs;
 use crate::plan::{self, Plan};
 use crate::render::clike::{self, shape, Dialect};
@@ -244,6 +244,17 @@ pub fn file(
             functions.push_str(&checked(e, &c.name, &doc, &guard, prefix));
             functions.push('\n');
         }
+        if let Some((x, types)) = &graphs.jacobians {
+            let name = quatspec_core::check::jacobians_name(&e.name, e.jacobians.len());
+            if !selection.names(&name) {
+                continue;
+            }
+            let body = plan::plan(&x.graph, &x.outputs, &e.params, layout, Scalar::F32);
+            funcs.extend(body.funcs());
+            let doc = wgsl_doc(jacobians_doc(spec, e, body.ops(), layout));
+            functions.push_str(&with_jacobians(e, &name, types, &doc, &body, prefix));
+            functions.push('\n');
+        }
     }
     for ty in structs {
         let _ = writeln!(
@@ -263,8 +274,22 @@ pub fn file(
     out
 }
 
-/// The documentation lines for WGSL: the layout line says how WGSL holds a matrix.
+/// The documentation lines for WGSL: the layout line says how WGSL holds a matrix, and the
+/// lines on the Jacobians' storage what WGSL types they have.
 fn wgsl_doc(mut doc: Vec<String>) -> Vec<String> {
+    if let Some(i) = doc
+        .iter()
+        .position(|l| l.starts_with("A 3x3 Jacobian is row-major"))
+    {
+        doc.splice(
+            i..(i + 2).min(doc.len()),
+            [
+                "A 3x3 Jacobian is a mat3x3<f32> (J * δ is the first-order change of the result); by a"
+                    .to_string(),
+                "scalar it is a vec3<f32> (CONVENTIONS.md, \"Jacobians\").".to_string(),
+            ],
+        );
+    }
     for l in &mut doc {
         if l.starts_with("Layout `") {
             if let Some((head, _)) = l.split_once("; 4x4 matrices") {
@@ -350,6 +375,48 @@ fn function(e: &Entry, doc: &[String], body: &Plan, prefix: &str) -> String {
     );
     s.push_str(&clike::join(&b.lines));
     let _ = writeln!(s, "    return {};", construct(e.ret, &b.values));
+    s.push_str("}\n");
+    s
+}
+
+/// `name`, entry `e`'s value and Jacobians (of the types `types`): a struct of its own, with
+/// the fields `value` and `d_<p>` for each parameter `p` differentiated by, in the order of the
+/// Rust tuple, then the function that returns it.
+fn with_jacobians(
+    e: &Entry,
+    name: &str,
+    types: &[Type],
+    doc: &[String],
+    body: &Plan,
+    prefix: &str,
+) -> String {
+    let b = clike::body(body, Dialect::Wgsl, Scalar::F32, prefix);
+    let mut fields = vec!["value".to_string()];
+    fields.extend(
+        e.jacobians
+            .iter()
+            .map(|&p| format!("d_{}", e.params[p].name)),
+    );
+    let st = format!("{prefix}{name}_result");
+    let mut s = format!("// What `{prefix}{name}` returns.\nstruct {st} {{\n");
+    for (f, t) in fields.iter().zip(types) {
+        let _ = writeln!(s, "    {f}: {},", wgsl_type(*t));
+    }
+    s.push_str("}\n\n");
+    s.push_str(&comment(doc));
+    let _ = writeln!(s, "fn {prefix}{name}({}) -> {st} {{", params(e));
+    s.push_str(&clike::join(&b.lines));
+    let mut at = 0;
+    let values: Vec<String> = types
+        .iter()
+        .map(|t| {
+            let n = t.components();
+            let v = construct(*t, &b.values[at..at + n]);
+            at += n;
+            v
+        })
+        .collect();
+    let _ = writeln!(s, "    return {st}({});", values.join(", "));
     s.push_str("}\n");
     s
 }
