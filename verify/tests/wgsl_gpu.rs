@@ -3,6 +3,9 @@
 //! states, except in the subnormal regime, where WGSL lets the GPU flush ([`FLUSHED`]). It runs on the adapter wgpu finds (Mesa's lavapipe, `mesa-vulkan-drivers`, on a
 //! machine without a GPU) with `cargo test -p quatspec-verify --features gpu --test wgsl_gpu`.
 //!
+//! The functions with Jacobians, which the vectors do not hold, run on the regimes of the
+//! audit's Jacobian checks against the f64 Jacobians.
+//!
 //! Where no adapter exists the test fails and says so: it never passes without a GPU run.
 
 use std::collections::BTreeMap;
@@ -11,6 +14,8 @@ use std::fmt::Write as _;
 use quatspec_codegen::{generate_wgsl, wgsl_prefix, Provenance, Selection};
 use quatspec_core::model::{Entry, EntryKind, Type};
 use quatspec_core::Layout;
+use quatspec_verify::code::SvF64;
+use quatspec_verify::jacobians;
 use quatspec_verify::vectors::{self, error_ulp, Num, Precision, Value, Vectors};
 use wgpu::util::DeviceExt;
 
@@ -71,8 +76,29 @@ fn kernel(
     name: &str,
     checked: bool,
 ) -> (String, usize, usize) {
+    let outputs = if checked {
+        vec![
+            ("r.ok".to_string(), Type::Bool),
+            ("r.value".to_string(), e.ret),
+        ]
+    } else {
+        vec![("r".to_string(), e.ret)]
+    };
+    kernel_of(library, prefix, e, name, &outputs)
+}
+
+/// The compute shader calling `name`, a function of entry `e`'s parameters, once per
+/// invocation and writing each of `outputs` (an expression of its result `r` and its type) in
+/// turn: the library, then the entry point `main`.
+fn kernel_of(
+    library: &str,
+    prefix: &str,
+    e: &Entry,
+    name: &str,
+    outputs: &[(String, Type)],
+) -> (String, usize, usize) {
     let n_in: usize = e.params.iter().map(|p| components(p.ty)).sum();
-    let n_out = components(e.ret) + usize::from(checked);
+    let n_out: usize = outputs.iter().map(|(_, t)| components(*t)).sum();
     let mut s = format!(
         "{library}\n@group(0) @binding(0) var<storage, read> input: array<u32>;\n\
          @group(0) @binding(1) var<storage, read_write> output: array<u32>;\n\n\
@@ -89,11 +115,10 @@ fn kernel(
         at += components(p.ty);
     }
     let _ = writeln!(s, "    let r = {prefix}{name}({});", args.join(", "));
-    if checked {
-        s.push_str("    output[o] = select(0u, 1u, r.ok);\n");
-        s.push_str(&write(e.ret, "r.value", 1));
-    } else {
-        s.push_str(&write(e.ret, "r", 0));
+    let mut at = 0;
+    for (r, ty) in outputs {
+        s.push_str(&write(*ty, r, at));
+        at += components(*ty);
     }
     s.push_str("}\n");
     (s, n_in, n_out)
@@ -464,5 +489,167 @@ fn the_wgsl_kernels_are_accurate_on_the_gpu() {
     assert!(
         acos <= 1.0 && exp <= 1.0 && atan2 <= 2.5,
         "acos {acos}, exp {exp}, atan2 {atan2}"
+    );
+}
+
+/// The worst error of each WGSL function with Jacobians of `layout` on the GPU, over the
+/// regimes of the audit's Jacobian checks, against the f64 Jacobians (and the f64 value),
+/// relative to 1 + |x|: `(name, regime of each case, error of each case)`. `library` is the
+/// WGSL file, or a mutant of it.
+fn jacobian_errors(layout: Layout, library: &str) -> Vec<(String, Vec<String>, Vec<f64>)> {
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let (device, queue, _) = gpu();
+    let prefix = wgsl_prefix(layout);
+    let reference = jacobians::cases::<SvF64>();
+    let mut out = Vec::new();
+    for (idx, e) in spec.entries.iter().enumerate() {
+        if e.jacobians.is_empty() {
+            continue;
+        }
+        let name = quatspec_core::check::jacobians_name(&e.name, e.jacobians.len());
+        let (_, types) = quatspec_core::expand::expand_with_jacobians(&spec, idx, layout);
+        let mut outputs = vec![("r.value".to_string(), types[0])];
+        for (&p, t) in e.jacobians.iter().zip(&types[1..]) {
+            outputs.push((format!("r.d_{}", e.params[p].name), *t));
+        }
+        let (shader, _, n_out) = kernel_of(library, &prefix, e, &name, &outputs);
+        let case = reference.iter().find(|c| c.name == name).expect(&name);
+        // The arguments in mathematical order, rounded to f32; the GPU takes them in storage
+        // order.
+        let all: Vec<(String, Vec<Vec<f64>>)> = jacobians::arguments(case, 7, 12)
+            .into_iter()
+            .map(|(regime, args, _)| {
+                let args = args
+                    .iter()
+                    .map(|x| x.iter().map(|v| *v as f32 as f64).collect())
+                    .collect();
+                (regime, args)
+            })
+            .collect();
+        let stored = |x: &[f64]| -> Vec<f64> {
+            if x.len() == 4 {
+                (0..4).map(|s| x[layout.index_map()[s]]).collect()
+            } else {
+                x.to_vec()
+            }
+        };
+        let mut input = Vec::new();
+        for (_, args) in &all {
+            for a in args {
+                input.extend(stored(a).iter().map(|x| (*x as f32).to_bits()));
+            }
+        }
+        let words = run(&device, &queue, &shader, &input, all.len() * n_out);
+        let (mut regimes, mut errors) = (Vec::new(), Vec::new());
+        for (k, (regime, args)) in all.iter().enumerate() {
+            let got: Vec<f64> = words[k * n_out..(k + 1) * n_out]
+                .iter()
+                .map(|w| f32::from_bits(*w) as f64)
+                .collect();
+            let n_value = components(types[0]);
+            let mut value = got[..n_value].to_vec();
+            if types[0] == Type::Quat {
+                for s in 0..4 {
+                    value[layout.index_map()[s]] = got[s];
+                }
+            }
+            let (y, jacs) = (case.with)(args);
+            let expected: Vec<f64> = y.into_iter().chain(jacs.concat()).collect();
+            let got: Vec<f64> = value
+                .into_iter()
+                .chain(got[n_value..].iter().copied())
+                .collect();
+            assert_eq!(got.len(), expected.len(), "{name}");
+            let err = got
+                .iter()
+                .zip(&expected)
+                .map(|(g, x)| (g - x).abs() / (1.0 + x.abs()))
+                .fold(
+                    0.0f64,
+                    |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e) },
+                );
+            regimes.push(regime.clone());
+            errors.push(err);
+        }
+        out.push((name, regimes, errors));
+    }
+    out
+}
+
+fn wgsl_library(layout: Layout) -> String {
+    let spec = quatspec_core::project_spec().expect("the project's spec");
+    let provenance = Provenance {
+        spec_file: spec.file.clone(),
+        command: String::new(),
+    };
+    generate_wgsl(
+        &spec,
+        layout,
+        &Selection::default(),
+        &provenance,
+        &wgsl_prefix(layout),
+    )
+}
+
+/// The WGSL functions with Jacobians of both layouts on the GPU agree with the f64 ones within
+/// the audit's tolerance for f32 (`jacobians::F32_TOLERANCE`, 2^7 ε relative to 1 + |J|), in
+/// every regime of the audit's Jacobian checks.
+#[test]
+fn the_wgsl_functions_with_jacobians_match_f64_on_the_gpu() {
+    let mut failures = Vec::new();
+    for layout in Layout::ALL {
+        let found = jacobian_errors(layout, &wgsl_library(layout));
+        assert_eq!(
+            found.len(),
+            8,
+            "{}: eight functions with Jacobians",
+            layout.name()
+        );
+        for (name, regimes, errors) in found {
+            let worst = errors.iter().fold(0.0f64, |m, e| m.max(*e));
+            eprintln!(
+                "{} {name:<36} {:>3} cases, worst {worst:.2e}",
+                layout.name(),
+                errors.len()
+            );
+            for (r, e) in regimes.iter().zip(&errors) {
+                // A NaN entry counts as an infinite error (`jacobian_errors`).
+                if *e > jacobians::F32_TOLERANCE {
+                    failures.push(format!("{} {name} ({r}): {e:.3e}", layout.name()));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The same run with `mul_with_jacobians`'s ∂/∂a transposed (R(b) where R(b)ᵀ is right) fails
+/// on every random pair: the GPU check catches a wrong WGSL Jacobian.
+#[test]
+fn a_wrong_wgsl_jacobian_fails_on_the_gpu() {
+    let layout = Layout::Vs;
+    let library = wgsl_library(layout);
+    let f = "quatspec_vs_mul_with_jacobians";
+    let renamed = library.replace(&format!("fn {f}("), &format!("fn {f}_right("));
+    assert_ne!(renamed, library, "{f} is in the WGSL file");
+    let wrong = format!(
+        "{renamed}\nfn {f}(a: vec4<f32>, b: vec4<f32>) -> {f}_result {{\n    \
+         var r = {f}_right(a, b);\n    r.d_a = transpose(r.d_a);\n    return r;\n}}\n"
+    );
+    let found = jacobian_errors(layout, &wrong);
+    let (_, regimes, errors) = found
+        .iter()
+        .find(|(n, _, _)| n == "mul_with_jacobians")
+        .expect("mul_with_jacobians");
+    let random: Vec<f64> = regimes
+        .iter()
+        .zip(errors)
+        .filter(|(r, _)| *r == "random")
+        .map(|(_, e)| *e)
+        .collect();
+    assert!(!random.is_empty());
+    assert!(
+        random.iter().all(|e| *e > jacobians::F32_TOLERANCE),
+        "{random:?}"
     );
 }
