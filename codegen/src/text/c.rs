@@ -188,12 +188,7 @@ fn with_jacobians(
     prefix: &str,
 ) -> String {
     let b = clike::body(body, Dialect::C, scalar, prefix);
-    let mut outs = vec!["out".to_string()];
-    outs.extend(
-        e.jacobians
-            .iter()
-            .map(|&p| format!("d_{}", e.params[p].name)),
-    );
+    let outs = super::jacobian_results(e, "out");
     let mut ps: Vec<String> = e
         .params
         .iter()

@@ -5,7 +5,7 @@ pub(crate) mod c;
 pub(crate) mod wgsl;
 
 use quatspec_core::layout::Layout;
-use quatspec_core::model::Spec;
+use quatspec_core::model::{Entry, Spec};
 
 use crate::{sha256_hex, Provenance, Scalar, VERSION};
 
@@ -30,4 +30,16 @@ pub(crate) fn module_text(
         command = provenance.command,
     );
     header + &prettyplease::unparse(file)
+}
+
+/// The names of a function with Jacobians' results, in the order of the Rust tuple: `value`
+/// (the value's), then `d_<p>` for each parameter `p` differentiated by.
+pub(crate) fn jacobian_results(e: &Entry, value: &str) -> Vec<String> {
+    let mut names = vec![value.to_string()];
+    names.extend(
+        e.jacobians
+            .iter()
+            .map(|&p| format!("d_{}", e.params[p].name)),
+    );
+    names
 }

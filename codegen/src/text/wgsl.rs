@@ -391,12 +391,7 @@ fn with_jacobians(
     prefix: &str,
 ) -> String {
     let b = clike::body(body, Dialect::Wgsl, Scalar::F32, prefix);
-    let mut fields = vec!["value".to_string()];
-    fields.extend(
-        e.jacobians
-            .iter()
-            .map(|&p| format!("d_{}", e.params[p].name)),
-    );
+    let fields = super::jacobian_results(e, "value");
     let st = format!("{prefix}{name}_result");
     let mut s = format!("// What `{prefix}{name}` returns.\nstruct {st} {{\n");
     for (f, t) in fields.iter().zip(types) {
