@@ -489,28 +489,9 @@ pub fn checks_of(
         code::take_missing_calls();
         let _ = ((c.value)(&all[0].1), (c.with)(&all[0].1));
         let missing = code::take_missing_calls();
-        if !missing.is_empty() {
-            out.push(Check {
-                row: row(c.name),
-                layout,
-                scalar,
-                subject: Subject::Code,
-                name: c.name.to_string(),
-                accuracy: false,
-                claim: format!("{}: the value and the Jacobians (not implemented)", c.name),
-                status: Status::NotApplicable,
-                cases: all.len(),
-                undefined: all.len(),
-                failures: 0,
-                max_error: 0.0,
-                tolerance: 0.0,
-                counterexample: None,
-                holds_when: None,
-                missing: missing.into_iter().map(String::from).collect(),
-            });
-            continue;
-        }
-        for (regime, args, step) in all {
+        let cases = all.len();
+        let regimes = if missing.is_empty() { all } else { Vec::new() };
+        for (regime, args, step) in regimes {
             n += 1;
             let (value, jacs) = (c.with)(&args);
             let miss = match reference {
@@ -602,13 +583,15 @@ pub fn checks_of(
             name: c.name.to_string(),
             accuracy: false,
             claim,
-            status: if failures == 0 {
+            status: if !missing.is_empty() {
+                Status::NotApplicable
+            } else if failures == 0 {
                 Status::Passed
             } else {
                 Status::Failed
             },
-            cases: n,
-            undefined: 0,
+            cases,
+            undefined: cases - n,
             failures,
             max_error: worst,
             tolerance: match reference {
@@ -617,7 +600,7 @@ pub fn checks_of(
             },
             counterexample: cex,
             holds_when: None,
-            missing: Vec::new(),
+            missing: missing.into_iter().map(String::from).collect(),
         });
     }
     out

@@ -257,11 +257,7 @@ fn the_wgsl_functions_match_the_vectors_on_the_gpu() {
     let (mut flushed, mut flushed_passed) = (0usize, 0usize);
     for layout in Layout::ALL {
         let prefix = wgsl_prefix(layout);
-        let provenance = Provenance {
-            spec_file: spec.file.clone(),
-            command: format!("quatspec-gen emit --lang wgsl --layout {}", layout.name()),
-        };
-        let library = generate_wgsl(&spec, layout, &Selection::default(), &provenance, &prefix);
+        let library = wgsl_library(layout);
         let v: Vectors = vectors::generate(layout, Precision::F32);
         let mut by_function: BTreeMap<&str, Vec<&vectors::Case>> = BTreeMap::new();
         for c in &v.cases {
@@ -348,11 +344,7 @@ fn a_wrong_wgsl_function_fails_on_the_gpu() {
     let (device, queue, _) = gpu();
     let layout = Layout::Vs;
     let prefix = wgsl_prefix(layout);
-    let provenance = Provenance {
-        spec_file: spec.file.clone(),
-        command: String::new(),
-    };
-    let library = generate_wgsl(&spec, layout, &Selection::default(), &provenance, &prefix);
+    let library = wgsl_library(layout);
     let start = library.find("fn quatspec_vs_mul(").expect("mul");
     let plus = start + library[start..].find(" + ").expect("a sum in mul");
     let wrong = format!("{} - {}", &library[..plus], &library[plus + 3..]);
@@ -429,15 +421,10 @@ fn kernel_error(
 /// functions on a sample spread over their domains (what the file's text/wgsl.rs states).
 #[test]
 fn the_wgsl_kernels_are_accurate_on_the_gpu() {
-    let spec = quatspec_core::project_spec().expect("the project's spec");
     let (device, queue, adapter) = gpu();
     let layout = Layout::Vs;
     let prefix = wgsl_prefix(layout);
-    let provenance = Provenance {
-        spec_file: spec.file.clone(),
-        command: String::new(),
-    };
-    let library = generate_wgsl(&spec, layout, &Selection::default(), &provenance, &prefix);
+    let library = wgsl_library(layout);
     let n = 1 << 18;
     // acos on [-1, 1], denser toward ±1 where it is steep.
     let acos_args: Vec<f32> = (0..n)
