@@ -97,6 +97,9 @@ pub(crate) fn function_from(
         None => ast::block(stmts, result),
     };
     let fn_body = match lane_form {
+        None if lanes && scalar == Scalar::F32 && e.ret == Type::Quat && is_long(&body) => {
+            stored_whole(scalar_body)
+        }
         None => scalar_body.stmts,
         Some(form) => {
             let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
@@ -166,12 +169,8 @@ pub(crate) fn by_registers(
     ret: syn::Type,
     result: impl Fn() -> (Vec<syn::Stmt>, syn::Expr),
 ) -> Option<(Vec<syn::Stmt>, syn::Expr)> {
-    let long = plan
-        .funcs()
-        .iter()
-        .any(|f| !matches!(f, Func::Sqrt | Func::Abs | Func::Min | Func::Max));
     let in_memory = e.params.iter().any(|p| p.ty != Type::Scalar);
-    if scalar != Scalar::F64 || !long || !in_memory {
+    if scalar != Scalar::F64 || !is_long(plan) || !in_memory {
         return None;
     }
     let (stmts, value) = result();
@@ -201,6 +200,54 @@ pub(crate) fn by_registers(
         names.iter().map(|n| ast::var(n)).collect(),
     );
     Some((stmts, call))
+}
+
+/// Whether a plan calls a float function beyond the square root, `abs`, `min` and `max`: its
+/// function is too long for the compiler to inline into most callers.
+fn is_long(plan: &plan::Plan) -> bool {
+    plan.funcs()
+        .iter()
+        .any(|f| !matches!(f, Func::Sqrt | Func::Abs | Func::Min | Func::Max))
+}
+
+/// The body of a long `f32` function with a quaternion result: the value computed by `body`,
+/// then, on x86-64, its four components gathered in one register and stored at once.
+///
+/// Left to itself, the compiler returns such a result through memory in pieces (a 4-byte, an
+/// 8-byte and a 4-byte store, as it paired the components), and the caller reads the whole 16
+/// bytes in one load, which cannot be forwarded from several stores and waits until they reach
+/// the cache: `sv::f32::from_rotation_vector` took 1.3 times glam's time in the benchmark,
+/// where the same code inlined took 0.75.
+fn stored_whole(body: syn::Block) -> Vec<syn::Stmt> {
+    let value = ast::let_typed(
+        "value",
+        ast::ty_array(ast::ty("f32"), 4),
+        syn::Expr::Block(syn::ExprBlock {
+            attrs: Vec::new(),
+            label: None,
+            block: body,
+        }),
+    );
+    let sse2_cfg = quote! { all(target_arch = "x86_64", target_feature = "sse2") };
+    let sse2: syn::Block = syn::parse_quote! {{
+        use core::arch::x86_64::{_mm_setr_ps, _mm_storeu_ps};
+        let mut out = [0.0f32; 4];
+        unsafe {
+            _mm_storeu_ps(out.as_mut_ptr(), _mm_setr_ps(value[0], value[1], value[2], value[3]));
+        }
+        out
+    }};
+    vec![
+        value,
+        ast::expr_stmt(ast::block_expr(
+            vec![ast::attr_list("cfg", sse2_cfg.clone())],
+            sse2.stmts,
+        )),
+        ast::expr_stmt(ast::block_expr(
+            vec![ast::attr_list("cfg", quote! { not(#sse2_cfg) })],
+            vec![ast::expr_stmt(ast::var("value"))],
+        )),
+    ]
 }
 
 /// `pub fn name(params..) -> ret` for the parameters of entry `e`.

@@ -115,7 +115,8 @@ pub struct Selection {
     pub functions: Option<Vec<String>>,
     /// Whether to include the `table` module of literal forms.
     pub table: bool,
-    /// Only the scalar form of every function: no SSE2 body for lane forms ([`lanes`]).
+    /// Only the scalar form of every function: no SSE2 body for lane forms ([`lanes`]), and no
+    /// SSE2 store of a long `f32` function's quaternion result.
     pub scalar_only: bool,
     /// The batch functions over slices ([`batch`]) of the functions the module holds.
     pub batch: bool,

@@ -493,6 +493,45 @@ fn an_unlikely_branch_takes_a_lane_form_for_its_likely_arm() {
     }
 }
 
+/// A long `f32` function with a quaternion result (it calls sin, cos, atan2 or exp, and the
+/// compiler does not inline it into a large caller) gathers its four components in one register
+/// and stores them at once on x86-64, since a caller's 16-byte load of a result stored in pieces
+/// waits for the stores to reach the cache. A function the compiler inlines
+/// (`from_rotation_matrix`) and the `f64` functions store their components as the compiler
+/// pairs them.
+#[test]
+fn a_long_f32_quaternion_result_leaves_in_one_store() {
+    let dir = scratch("one_store");
+    let whole = "_mm_setr_ps(value[0], value[1], value[2], value[3])";
+    for layout in ["sv", "vs"] {
+        for (scalar, stored_whole) in [("f32", true), ("f64", false)] {
+            let src = emit(
+                &dir,
+                "stores.rs",
+                &[
+                    "--layout",
+                    layout,
+                    "--scalar",
+                    scalar,
+                    "--functions",
+                    "from_rotation_vector,exp,log,pow,from_rotation_matrix",
+                ],
+            );
+            for function in ["from_rotation_vector", "exp", "log", "pow"] {
+                let body = function_body(&src, function);
+                assert_eq!(
+                    body.contains(whole),
+                    stored_whole,
+                    "{layout} {scalar} {function}:\n{body}"
+                );
+            }
+            let inlined = function_body(&src, "from_rotation_matrix");
+            assert!(!inlined.contains("_mm_"), "{layout} {scalar}:\n{inlined}");
+            compile(&dir, "stores.rs", "lib");
+        }
+    }
+}
+
 /// A function whose result is a branch's values returns them from each arm: from_rotation_matrix
 /// (four arms, nested) and normalize (an out-of-line arm) bind no tuple to assemble the result
 /// after the branch, which costs shuffles the arrays do not; in the vs layout too, where the
@@ -888,8 +927,13 @@ pub fn call_order_probe(a: Scalar, b: Scalar) -> Quat {
             &["--layout", "sv", "--scalar", scalar, "--functions", "log"],
         );
         let body = function_body(&src, "log");
-        // The arm of the function's own `if` on the safe range, after the out-of-line one.
-        let hot = &body[body.rfind("\n    } else {\n").unwrap_or(0)..];
+        // The arm of the function's own `if` on the safe range, after the out-of-line one (in
+        // f32, inside the block whose value is stored whole).
+        let own_else = match scalar {
+            "f32" => "\n        } else {\n",
+            _ => "\n    } else {\n",
+        };
+        let hot = &body[body.rfind(own_else).unwrap_or(0)..];
         let ln = hot
             .find("math::ln(")
             .unwrap_or_else(|| panic!("no ln in:\n{hot}"));

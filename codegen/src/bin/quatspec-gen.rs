@@ -34,7 +34,8 @@ usage:
       with the requested functions (all public ones by default), each with its rustdoc; an f32
       function whose four results (or a 3-vector's three) are one tree of sums of products
       (`mul`, `rotate`), or whose likely arm of an `unlikely` branch is one (`normalize`), also
-      gets an SSE2 body for x86-64, the same results bit for bit; --scalar-only leaves it out
+      gets an SSE2 body for x86-64, the same results bit for bit, and one that calls sin, cos,
+      atan2 or exp stores a quaternion result in one SSE2 store; --scalar-only leaves both out
   quatspec-gen emit --lang c --layout sv|vs --scalar f32|f64 [--functions a,b,...] [--prefix P]
                    [--spec FILE] [--out FILE]
       writes one header-only C99 file of static inline functions named P<name> (default
