@@ -92,14 +92,16 @@ fn rotation_vector_of_minus_q<A: Api>() -> Def<(Q,)> {
 /// |to_rotation_vector(q)| ≤ π, and from_rotation_vector(to_rotation_vector(q)) = ±q, for unit q.
 ///
 /// Write q = ±(cos α, sin α û), α = atan2(|v|, |s|) in [0, π/2]. |v| comes with relative
-/// error ≤ 2.5u (√ of a sum of three squares), which moves α by ≤ |s||v| 2.5u ≤ 1.25u; atan2
-/// adds ≤ 1 ulp ≤ 2u α; the direction û ≤ 3.5u, the product θ û one u more. So |φ| ≤ 2α̂(1 + 4.5u)
-/// ≤ π + 2(1.25u + πu) + 4.5πu = π + (2.5 + 6.5π)u < π + 23u, the first claim's tolerance.
-/// Back, |φ| gains 2.5u relative (≤ 2.5πu/2 in the half angle), cos and sin ≤ 1 ulp each (2u),
-/// the quotient and the product 2u: the half angle is off by ≤ e = 1.25u + πu + 4.5πu/2 +
-/// 2.5πu/2 = (1.25 + 4.5π)u < 15.4u, the scalar part by ≤ e + 2u, the vector part by
-/// ≤ e + 2u + 3.5u + 2u, in all ≤ √(17.4² + 22.9²) u < 29u;
-/// a q that is unit only to rounding adds |η|/2, and the result's distance to q is measured
+/// error ≤ 2.5u (√ of a sum of three squares), which moves α by ≤ |s||v| 2.5u ≤ 1.25u; the angle
+/// adds ≤ 2.4 ulp ≤ 4.8u α (`atan2_upper`, the polynomial of the common arm; the out-of-line
+/// arm's atan2, 1 ulp); the direction, (1/|v|) v, ≤ 3.5u for the reciprocal of |v| and a u for
+/// each of the two products (the other arm's v/|v| 3.5u and θ û one u more). So |φ| ≤
+/// 2α̂(1 + 5.5u) ≤ π + 2(1.25u + 2.4πu) + 5.5πu = π + (2.5 + 10.3π)u < π + 35u, the first claim's
+/// tolerance. Back, |φ| gains 2.5u relative (≤ 2.5πu/2 in the half angle), cos ≤ 1 ulp (2u) and
+/// sin ≤ 1.6 ulp (3.2u, the series arm's sinc times φ), the quotient and the product 2u: the half
+/// angle is off by ≤ e = 1.25u + 2.4πu + 5.5πu/2 + 2.5πu/2 = (1.25 + 6.4π)u < 21.4u, the scalar
+/// part by ≤ e + 2u, the vector part by ≤ e + 3.2u + 3.5u + 2u, in all ≤ √(23.4² + 30.1²) u <
+/// 39u; a q that is unit only to rounding adds |η|/2, and the result's distance to q is measured
 /// exactly up to ε₆₄.
 fn rotation_vector_round_trip<A: Api>() -> Def<(Q,)> {
     Def {
@@ -107,8 +109,8 @@ fn rotation_vector_round_trip<A: Api>() -> Def<(Q,)> {
         accuracy: true,
         row: 13,
         name: "to_rotation_vector",
-        claim: "|to_rotation_vector(q)| ≤ π + 23u and from_rotation_vector(to_rotation_vector(q)) \
-                = ±q, unit q; tol 29u + |η|/2",
+        claim: "|to_rotation_vector(q)| ≤ π + 35u and from_rotation_vector(to_rotation_vector(q)) \
+                = ±q, unit q; tol 39u + |η|/2",
         params: &["q"],
         inputs: unit_one::<A>,
         eval: |&(q,)| {
@@ -117,10 +119,10 @@ fn rotation_vector_round_trip<A: Api>() -> Def<(Q,)> {
             let u = A::EPS / 2.0;
             let over = norm(&phi) - std::f64::consts::PI;
             let err = nmin(dist(&back, &q), dist(&back, &neg(q)));
-            let tol = 29.0 * u + eta(&q).abs() / 2.0 + 2.0 * EPS64;
-            // Both claims in one error: the round trip's distance, and any excess of |φ| over π + 23u
+            let tol = 39.0 * u + eta(&q).abs() / 2.0 + 2.0 * EPS64;
+            // Both claims in one error: the round trip's distance, and any excess of |φ| over π + 35u
             // (which would make the error infinite).
-            let err = if over > 23.0 * u { f64::INFINITY } else { err };
+            let err = if over > 35.0 * u { f64::INFINITY } else { err };
             Some(Compared::new(err, tol, &back, &q))
         },
     }
