@@ -105,13 +105,7 @@ pub(crate) fn function_from(
             let (sse2, lops) = form.sse2_body(&x.graph, &e.params, layout);
             doc.push(String::new());
             doc.push(lops.doc(form.is_guarded(), e.ret == Type::Vec3));
-            let sse2_cfg = quote! { all(target_arch = "x86_64", target_feature = "sse2") };
-            let on = ast::attr_list("cfg", sse2_cfg.clone());
-            let off = ast::attr_list("cfg", quote! { not(#sse2_cfg) });
-            vec![
-                ast::expr_stmt(ast::block_expr(vec![on], sse2)),
-                ast::expr_stmt(ast::block_expr(vec![off], scalar_body.stmts)),
-            ]
+            on_sse2(sse2, scalar_body.stmts)
         }
     };
     let ret = rust_type(e.ret, scalar);
@@ -228,7 +222,6 @@ fn stored_whole(body: syn::Block) -> Vec<syn::Stmt> {
             block: body,
         }),
     );
-    let sse2_cfg = quote! { all(target_arch = "x86_64", target_feature = "sse2") };
     let sse2: syn::Block = syn::parse_quote! {{
         use core::arch::x86_64::{_mm_setr_ps, _mm_storeu_ps};
         let mut out = [0.0f32; 4];
@@ -237,16 +230,20 @@ fn stored_whole(body: syn::Block) -> Vec<syn::Stmt> {
         }
         out
     }};
+    let mut stmts = vec![value];
+    stmts.extend(on_sse2(sse2.stmts, vec![ast::expr_stmt(ast::var("value"))]));
+    stmts
+}
+
+/// The statements `sse2` on x86-64 with SSE2 and `other` elsewhere, each a block under its
+/// `#[cfg]`: the tail of a function body.
+fn on_sse2(sse2: Vec<syn::Stmt>, other: Vec<syn::Stmt>) -> Vec<syn::Stmt> {
+    let sse2_cfg = quote! { all(target_arch = "x86_64", target_feature = "sse2") };
+    let on = ast::attr_list("cfg", sse2_cfg.clone());
+    let off = ast::attr_list("cfg", quote! { not(#sse2_cfg) });
     vec![
-        value,
-        ast::expr_stmt(ast::block_expr(
-            vec![ast::attr_list("cfg", sse2_cfg.clone())],
-            sse2.stmts,
-        )),
-        ast::expr_stmt(ast::block_expr(
-            vec![ast::attr_list("cfg", quote! { not(#sse2_cfg) })],
-            vec![ast::expr_stmt(ast::var("value"))],
-        )),
+        ast::expr_stmt(ast::block_expr(vec![on], sse2)),
+        ast::expr_stmt(ast::block_expr(vec![off], other)),
     ]
 }
 
