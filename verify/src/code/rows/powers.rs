@@ -141,6 +141,13 @@ fn rotation_vector_round_trip<A: Api>() -> Def<(Q,)> {
 /// of 1.25u, and the magnitude is k (k (|q/m|^t (unit part))) with k = m^(t/2): powf(m, t/2)
 /// to 2u, applied twice, |q/m| to 4u so its power to 4u|t| + 2u, and the three products u
 /// each, 4u|t| + 9u instead of 5u|t| + 2u. Over both paths P(t) = |t|(6.25 + 3π)u + 16.5u.
+///
+/// The fast path (|v|² and |q|² inside the safe range) stays inside P(t) term by term: the
+/// magnitude powf(fl(s² + |v|²), t/2), t/2 exact, the sum of four squares to γ(4) ≈ 4u, so
+/// 2u|t| + 2u; the half angle from `atan2_upper` (`slerp_angle_error` of row 14, (1.25 + π)u
+/// absolute) plus n̂'s 1.25u, and t·Â's rounding πu|t|: |t|(2.5 + 2π)u, below |t|(1.25 + 3π)u;
+/// the vector part sin(tÂ)·(1/n̂)·v: sin 2u, n̂ 2.5u, the reciprocal and two products 3u, 7.5u
+/// as above.
 fn pow_error(t: f64, eps: f64) -> f64 {
     let u = eps / 2.0;
     t.abs() * (1.25 + 3.0 * PI) * u + t.abs() * norm_error(eps) + 16.5 * u
@@ -328,8 +335,9 @@ fn log_reference<A: Api>() -> Def<(Q,)> {
 /// |pow(q, t)| = 1 for unit q.
 ///
 /// The exact |q|^t is within |t||η|/2 of 1. Of P(t) only the parts that change the norm
-/// count: powf(|q̂|, t) to 5u|t| + 2u and the vector part's 7.5u (the angle's errors move the
-/// point along the unit circle of (cos, sin)).
+/// count: powf(|q̂|, t) to 5u|t| + 2u (on the fast path powf(fl(|q|²), t/2), to 2u|t| + 2u)
+/// and the vector part's 7.5u (the angle's errors move the point along the unit circle of
+/// (cos, sin)).
 fn pow_norm<A: Api>() -> Def<(Q, f64)> {
     Def {
         id: "pow_norm",
