@@ -365,7 +365,8 @@ fn sse2_bodies_compute_what_the_scalar_code_computes_bit_for_bit() {
         ];
         let lanes = emit(&dir, "lanes.rs", &args);
         let scalar = emit(&dir, "scalar.rs", &[&args[..], &["--scalar-only"]].concat());
-        assert_eq!(lanes.matches("_mm_storeu_ps").count(), 8, "{lanes}");
+        // One store of the result in each function, two in slerp (its weight form and its arc).
+        assert_eq!(lanes.matches("_mm_storeu_ps").count(), 9, "{lanes}");
         // rotate in two stages of lanes: v + v, then t = (v + v) × p, then p + s t + v × t.
         for f in ["rotate", "rotate_inverse"] {
             let body = function_body(&lanes, f);

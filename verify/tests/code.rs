@@ -235,6 +235,8 @@ impl<const KIND: u8> Api for Mutant<KIND> {
     }
     fn slerp(q1: Q, q2: Q, lambda: f64) -> Q {
         match KIND {
+            // Off by 32u where q1 · q2 ≥ 0, the pairs that the weight form takes.
+            ULPS if SvF64::dot(q1, q2) >= 0.0 => off(KIND, SvF64::slerp(q1, q2, lambda), 16.0),
             ULPS => SvF64::slerp(q1, q2, lambda),
             _ => quatspec::sv::f64::table::slerp_as_written(q1, q2, lambda),
         }
@@ -303,6 +305,7 @@ fn the_checks_catch_the_tables_literal_formulas_and_plausible_bugs() {
         ("from_rotation_vector", "from_rotation_vector(phi) = (cos"),
         ("step", "step(q, ω, h) = (cos x"),
         ("integrate", "integrate(q0, ω, t) = (cos x"),
+        ("slerp", "|slerp(q1, q2, λ)| = 1"),
     ] {
         let c = ulps
             .iter()

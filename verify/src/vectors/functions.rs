@@ -1437,9 +1437,21 @@ fn slerp(e: &mut Env, a: &[Arg]) -> Expect {
         + ratio * 2.0 * g4
         + 7.5 * u
         + 2.0 * g4;
+    let mut bound = rel * norm_f(&q1);
+    // The generated slerp takes the weight form of slerp_shortest (without σ, Ŵ₂ by a reciprocal:
+    // 1u more) where q₁, q₂ are unit to 16ε and q₁·q₂ is in [-29/32, 63/64]; there (widened by
+    // a margin past the roundings of those conditions) the larger of the two bounds.
+    let c: f64 = q1.iter().zip(&q2).map(|(a, b)| a * b).sum();
+    let eps = 2.0 * u;
+    let ee = eta(&q1).abs() + eta(&q2).abs();
+    let m = 8.0 * eps + ee;
+    if ee <= 24.0 * eps && (c - 5.0 / 128.0).abs() <= 121.0 / 128.0 + m {
+        let (_, half, _) = arc(e, &q1, &q2, l);
+        bound = bound.max(weight_form_bound(e, &q1, &q2, l, half, 9.5));
+    }
     Expect {
         out: Out::Q(round_q(e, &out)),
-        bound: rel * norm_f(&q1) + 4.0 * e.lambda(),
+        bound: bound + 4.0 * e.lambda(),
         rounded: true,
     }
 }
@@ -1459,10 +1471,20 @@ fn slerp_shortest(e: &mut Env, a: &[Arg]) -> Expect {
     let q2s = if d.is_negative() { q2.map(|c| -c) } else { q2 };
     let (out, half, _) = arc(e, &q1, &q2s, l);
     // Θ, the angle between q₁ and σq₂ as 4-vectors, is the half angle A of d.
-    let theta = half;
+    Expect {
+        out: Out::Q(round_q(e, &out)),
+        bound: weight_form_bound(e, &q1, &q2s, l, half, 8.5) + 4.0 * e.lambda(),
+        rounded: true,
+    }
+}
+
+/// The bound of a weight form against the arc at the angle Θ between q₁ and q₂s (σq₂), the
+/// terms listed above [`slerp_shortest`], with `own_w2` the coefficient of |W₂|u in each point's
+/// own roundings; times max(|q₁|, |q₂|).
+fn weight_form_bound(e: &mut Env, q1: &Q, q2: &Q, l: f64, theta: f64, own_w2: f64) -> f64 {
     let u = e.u();
     let (e1, e2) = if e.unit {
-        (eta(&q1).abs(), eta(&q2).abs())
+        (eta(q1).abs(), eta(q2).abs())
     } else {
         (0.0, 0.0)
     };
@@ -1485,11 +1507,6 @@ fn slerp_shortest(e: &mut Env, a: &[Arg]) -> Expect {
     } else {
         (2.0 * la * la + la) * delta + (l * (l * l - 1.0)).abs() * delta / 3.0 * (theta + 1.0)
     };
-    let own = (3.0 + 2.0 * w1.abs() + 8.5 * w2.abs()) * u;
-    let size = norm_f(&q1).max(norm_f(&q2));
-    Expect {
-        out: Out::Q(round_q(e, &out)),
-        bound: (angle_error + own) * size + 4.0 * e.lambda(),
-        rounded: true,
-    }
+    let own = (3.0 + 2.0 * w1.abs() + own_w2 * w2.abs()) * u;
+    (angle_error + own) * norm_f(q1).max(norm_f(q2))
 }

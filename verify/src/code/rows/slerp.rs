@@ -42,12 +42,15 @@ fn wrap(x: f64) -> f64 {
 
 /// |slerp(q1, q2, λ)| = 1, q1 and q2 unit.
 ///
-/// slerp is q1 ⊗ p with p = (cos a, k v), d = q1* q2 = (c, v), n = |v| (to 2.5u, either branch
-/// of the length), a = λ atan2(n, c) and k = sin(a)/n: the vector part k v is v/n sin a with
-/// sin's 2u, n's 2.5u, the division's and the product's 0.5u each, so 5.5u; the scalar cos a
-/// to 2u; so |p| = 1 to 5.5u, whatever the errors of d and of a (p depends on d only through
+/// The arc: slerp is q1 ⊗ p with p = (cos a, k v), d = q1* q2 = (c, v), n = |v| (to 2.5u, either
+/// branch of the length), a = λ atan2(n, c) and k = sin(a)/n: the vector part k v is v/n sin a
+/// with sin's 2u, n's 2.5u, the division's and the product's 0.5u each, so 5.5u; the scalar cos
+/// a to 2u; so |p| = 1 to 5.5u, whatever the errors of d and of a (p depends on d only through
 /// v/n and a). At v = 0, p = (cos a, 0) or (cos a, sin a, 0, 0): 2u. |d| does not enter (no
 /// power of it is taken). The product by q1 (|q1| = 1 + η1/2) adds 2γ(4).
+///
+/// Where the weight form may apply ([`slerp_may_take_weights`]), the larger of that bound and
+/// the weight form's ([`weight_norm_tol`] with [`LONG`]).
 fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
     Def {
         id: "slerp_norm",
@@ -55,7 +58,8 @@ fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
         row: 14,
         name: "slerp",
         claim: "|slerp(q1, q2, λ)| = 1 for unit q1, q2, λ in [-3, 4); \
-                tol |η1|/2 + 5.5u + 2γ(4)",
+                tol |η1|/2 + 5.5u + 2γ(4) (the arc), where the weight form may apply at most \
+                (W₁²|η1| + W₂²|η2|)/2 + |W₁W₂|γ(4) + (9.5 + 2(|W₁| + |W₂|))u, W the exact weights",
         params: &["q1", "q2", "lambda"],
         inputs: slerp_inputs::<A>,
         eval: |&(q1, q2, lambda)| {
@@ -64,7 +68,12 @@ fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
             let e1 = eta(&q1).abs();
             let eps = A::EPS;
             let u = eps / 2.0;
-            let tol = e1 / 2.0 + 5.5 * u + 2.0 * gamma(4.0, eps);
+            let arc = e1 / 2.0 + 5.5 * u + 2.0 * gamma(4.0, eps);
+            let tol = if slerp_may_take_weights::<A>(&q1, &q2) {
+                arc.max(weight_norm_tol(&LONG, &q1, &q2, lambda, eps))
+            } else {
+                arc
+            };
             Some(Compared::new(err, tol, &[norm(&out)], &[1.0]))
         },
     }
@@ -72,7 +81,7 @@ fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
 
 /// slerp(q1, q2, 0) = q1 exactly: a = 0 · atan2(n, c) = 0, so p = (cos 0, k v) with k = sin(0)/n
 /// or 0, p = (1, 0, 0, 0) bit for bit, and the product by it adds zeros to q1's components
-/// times 1.
+/// times 1. In the weight form â = 0 · acos ĉ = 0, Ŵ₂ = sin(0)·r̂ = 0 and Ŵ₁ = cos 0 - ĉ·0 = 1.
 fn slerp_start<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "slerp_start",
@@ -95,22 +104,38 @@ fn slerp_start<A: Api>() -> Def<(Q, Q)> {
 /// by (|η1| + |η2|)/2. d is computed to 2γ(4); p = (cos Â, v/n sin Â) with Â = atan2(n, c)
 /// taken from `atan2_upper` to (1.25 + π)u ([`slerp_angle_error`]), n's 2.5u turns it by 1.25u, cos and sin
 /// 2u, the vector part 5.5u (see [`slerp_norm`]); the product by q1 2γ(4) more.
+///
+/// The weight form at λ = 1: â = θa(1 + α), θa = acos ĉ, |α| ≤ 2u. At x = θa exactly the weights
+/// are W₂ = 1 and W₁ = 0 whatever ĉ's error, and r would be q2 itself. At â: W₂ - 1 = αθa cot θa
+/// and W₁ = -αθa/sin θa; Ŵ₂'s roundings 6.5u, Ŵ₁'s 2u + u + 6.5u (cos, the product, Ŵ₂'s error
+/// times ĉ), the final products and sum 2u: (20 + 2|Θ cot Θ| + 2Θ/sin Θ)u times max(|q1|, |q2|),
+/// Θ for θa (they differ in the second order). Where it may apply, the larger of the two bounds.
 fn slerp_end<A: Api>() -> Def<(Q, Q)> {
     Def {
         id: "slerp_end",
         accuracy: true,
         row: 14,
         name: "slerp",
-        claim: "slerp(q1, q2, 1) = q2; tol (|η1| + |η2|)/2 + 4γ(4) + (8 + π)u",
+        claim: "slerp(q1, q2, 1) = q2; tol (|η1| + |η2|)/2 + 4γ(4) + (8 + π)u (the arc), where \
+                the weight form may apply at most (20 + 2|Θ cot Θ| + 2Θ/sin Θ)u·max(|q1|, |q2|)",
         params: &["q1", "q2"],
         inputs: unit_pair_inputs::<A>,
         eval: |&(q1, q2)| {
             let out = A::slerp(q1, q2, 1.0);
             let eps = A::EPS;
             let u = eps / 2.0;
-            let tol = (eta(&q1).abs() + eta(&q2).abs()) / 2.0
+            let arc = (eta(&q1).abs() + eta(&q2).abs()) / 2.0
                 + 4.0 * gamma(4.0, eps)
                 + (slerp_angle_error(eps) / u + 1.25 + 5.5) * u;
+            let tol = if slerp_may_take_weights::<A>(&q1, &q2) {
+                let th = angle(&q1, &q2);
+                let weights = (20.0 + 2.0 * (th / th.tan()).abs() + 2.0 * th / th.sin())
+                    * u
+                    * norm(&q1).max(norm(&q2));
+                arc.max(weights)
+            } else {
+                arc
+            };
             Some(Compared::new(dist(&out, &q2), tol, &out, &q2))
         },
     }
@@ -141,6 +166,9 @@ fn slerp_angle_error(eps: f64) -> f64 {
 /// 3.5u (n 2.5u, the division and the product 0.5u each), which turns the point by at most
 /// half that, under 2u; the product by q1 2γ(4). The reference Θ and the measured angle are computed in f64 from normalized vectors:
 /// ≤ 2 ε₆₄ for Θ, times |λ1 - λ2|, and 2 ε₆₄ for the measurement.
+///
+/// Where the weight form may apply, the larger of that bound and the weight form's
+/// ([`weight_rate_tol`] with [`LONG`]; sin²Θ ≥ 0.03 there, far above 64δ).
 pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
     Def {
         id: "slerp_constant_rate",
@@ -149,7 +177,8 @@ pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
         name: "slerp",
         claim: "angle(slerp(λ1), slerp(λ2)) = |λ1 - λ2|·angle(q1, q2) (mod 2π into [0, π]), \
                 λ in [-2, 3); tol |λ1-λ2|(2γ(4) + (2.5 + π)u + 2ε₆₄) \
-                + Σ(4u + |λi|πu + 2γ(4)) + 2ε₆₄",
+                + Σ(4u + |λi|πu + 2γ(4)) + 2ε₆₄ (the arc), where the weight form may apply at \
+                most that of slerp_shortest_rate with 8.5u|W₂| for 7.5u|W₂|",
         params: &["q1", "q2", "lambda1", "lambda2"],
         inputs: rate_inputs::<A>,
         eval: |&(q1, q2, l1, l2)| {
@@ -162,11 +191,15 @@ pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
             let u = eps / 2.0;
             let g4 = gamma(4.0, eps);
             let point = |l: f64| 4.0 * u + l.abs() * PI * u + 2.0 * g4;
-            let tol = (l1 - l2).abs()
+            let arc = (l1 - l2).abs()
                 * (2.0 * g4 + slerp_angle_error(eps) + 1.25 * u + 2.0 * EPS64)
                 + point(l1)
                 + point(l2)
                 + 2.0 * EPS64;
+            let weights = slerp_may_take_weights::<A>(&q1, &q2)
+                .then(|| weight_rate_tol(&LONG, &q1, &q2, l1, l2, eps))
+                .flatten();
+            let tol = weights.map_or(arc, |w| arc.max(w));
             Some(Compared::new(
                 (measured - expected).abs(),
                 tol,
@@ -182,7 +215,7 @@ pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
 /// With q2 = q1 the vector part of d = q1* q1 cancels exactly and d = (|q1|², 0), so n = 0,
 /// a = λ atan2(0, c) = 0 and p = (1, 0): the result is q1 exactly (tol 0).
 /// slerp(q1, -q1, λ) goes round the long way (d = (-|q1|², 0), the documented x axis): only its
-/// finiteness is checked.
+/// finiteness is checked. Both pairs are outside the weight form's range of ĉ (±|q1|² rounded).
 fn slerp_at_plus_minus<A: Api>() -> Def<(Q, f64)> {
     Def {
         id: "slerp_at_plus_minus",
@@ -207,17 +240,100 @@ fn slerp_at_plus_minus<A: Api>() -> Def<(Q, f64)> {
 
 // slerp_shortest is the weight form r = Ŵ₁ q1 + σŴ₂ q2 (σ = ±1 the sign of the generated dot),
 // with ĉ = min(σ fl(q1 · q2), 1), ŝ = fl(sqrt((1 - ĉ)(1 + ĉ))), â = fl(λ fl(acos ĉ)),
-// Ŵ₂ = fl(sin â / ŝ) and Ŵ₁ = fl(cos â - ĉ Ŵ₂) (at ĉ = 1: Ŵ₂ = λ, Ŵ₁ = fl(1 - λ)). The error
-// terms of the checks below, each first order:
+// Ŵ₂ = fl(sin â / ŝ) and Ŵ₁ = fl(cos â - ĉ Ŵ₂) (at ĉ = 1: Ŵ₂ = λ, Ŵ₁ = fl(1 - λ)). slerp takes
+// the same form with σ = 1, no clamp and Ŵ₂ = fl(sin â · fl(1/ŝ)) where q1, q2 are unit to 16ε
+// and ĉ is in [-29/32, 63/64] ([`slerp_may_take_weights`]). The error terms of the checks
+// below, each first order:
 // - ĉ against c* = σ q1 · q2 (exact): the sum of 4 products, γ(4)|q1||q2|, and the clamp to 1,
 //   which moves it by at most |q1||q2| - 1 ≤ (|η1| + |η2|)/2;
 // - ŝ = sin(acos ĉ)(1 + β): 1 - ĉ is exact for ĉ ≥ ½ (Sterbenz) and rounded by u below, 1 + ĉ
 //   and the product by u each, so the radicand by 3u, the root halves that and rounds: |β| ≤ 2.5u;
-// - Ŵ₂ = (sin â/sin θa)(1 + e₂), θa = acos ĉ exactly: sin 2u, β, the division u: |e₂| ≤ 5.5u;
+// - Ŵ₂ = (sin â/sin θa)(1 + e₂), θa = acos ĉ exactly: sin 2u, β, the division u: |e₂| ≤ 5.5u
+//   (slerp: the reciprocal and the product, 6.5u);
 // - Ŵ₁ = cos â - ĉ Ŵ₂ plus cos's 2u|cos â|, the product's u|ĉ Ŵ₂| and the subtraction's u|Ŵ₁|;
 // - r: two products and a sum per component, an error vector ≤ u(|W₁||q1| + |W₂||q2| + |r|).
 // The weights W₁, W₂ that scale these terms are computed in f64 from the exact angle Θ between
 // q1 and σq2 ([`slerp_weights`]); the computed ones differ from them in the second order.
+
+/// The roundings of a weight form that its bounds depend on (the comment above).
+struct WeightForm {
+    /// Ŵ₂'s relative error e₂, in units of u.
+    e2: f64,
+    /// ĉ is clamped to 1, which moves it by up to (|η1| + |η2|)/2.
+    clamp: bool,
+}
+
+/// slerp_shortest's weight form: Ŵ₂ a division, ĉ clamped.
+const SHORTEST: WeightForm = WeightForm {
+    e2: 5.5,
+    clamp: true,
+};
+
+/// slerp's weight form: Ŵ₂ the product by a reciprocal, ĉ not clamped.
+const LONG: WeightForm = WeightForm {
+    e2: 6.5,
+    clamp: false,
+};
+
+/// The generated slerp may take its weight form for (q1, q2): the conditions of its fast path,
+/// |‖q1‖² - 1| + |‖q2‖² - 1| ≤ 16ε and ĉ in [-29/32, 63/64], on the exact c* = q1 · q2 and η,
+/// widened past the rounding of the generated ĉ (γ(4)|q1||q2|) and of its norms, so that no pair
+/// it takes that way is held to the arc's bound alone.
+fn slerp_may_take_weights<A: Api>(q1: &Q, q2: &Q) -> bool {
+    let c: f64 = q1.iter().zip(q2).map(|(a, b)| a * b).sum();
+    let e = eta(q1).abs() + eta(q2).abs();
+    let m = 8.0 * A::EPS + e;
+    e <= 24.0 * A::EPS && (c - 5.0 / 128.0).abs() <= 121.0 / 128.0 + m
+}
+
+/// The norm bound of a weight form (see [`slerp_shortest_norm`]): (W₁²|η1| + W₂²|η2|)/2 +
+/// |W₁W₂|(γ(4) + the clamp's (|η1| + |η2|)/2) + (e₂ + 3 + 2(|W₁| + |W₂|))u.
+fn weight_norm_tol(f: &WeightForm, q1: &Q, q2s: &Q, lambda: f64, eps: f64) -> f64 {
+    let (w1, w2, _, _) = slerp_weights(q1, q2s, lambda);
+    let (e1, e2) = (eta(q1).abs(), eta(q2s).abs());
+    let u = eps / 2.0;
+    let clamp = if f.clamp { (e1 + e2) / 2.0 } else { 0.0 };
+    (w1 * w1 * e1 + w2 * w2 * e2) / 2.0
+        + (w1 * w2).abs() * (gamma(4.0, eps) + clamp)
+        + (f.e2 + 3.0 + 2.0 * (w1.abs() + w2.abs())) * u
+}
+
+/// The constant-rate bound of a weight form (see [`slerp_shortest_rate`]), None for the close
+/// pairs (sin²Θ < 64δ) where its first-order model does not hold.
+fn weight_rate_tol(f: &WeightForm, q1: &Q, q2s: &Q, l1: f64, l2: f64, eps: f64) -> Option<f64> {
+    let theta = angle(q1, q2s);
+    let u = eps / 2.0;
+    let (e1, e2) = (eta(q1), eta(q2s));
+    let (s, c) = theta.sin_cos();
+    let clamp = if f.clamp {
+        (e1.abs() + e2.abs()) / 2.0
+    } else {
+        0.0
+    };
+    let delta = gamma(4.0, eps) + clamp + e1.abs() * c.abs();
+    if s * s < 64.0 * delta {
+        return None;
+    }
+    let (s1, c1) = (l1 * theta).sin_cos();
+    let (s2, c2) = (l2 * theta).sin_cos();
+    let b1 = s1 * c1 - s2 * c2 - (l1 - l2) * s * c;
+    let b2 = s1 * s1 - s2 * s2 - (l1 - l2) * s * s;
+    let g1 = ((e1 - e2).abs() / 2.0 + delta * c.abs()) / (s * s);
+    let ge = delta / s;
+    let point = |l: f64| {
+        let (w1, w2, _, _) = slerp_weights(q1, q2s, l);
+        3.0 * u + 2.0 * u * w1.abs() + (f.e2 + 2.0) * u * w2.abs()
+    };
+    Some(
+        (l1 - l2).abs() * theta * 2.0 * u
+            + (l1.abs() + l2.abs()) * theta * u
+            + g1 * b1.abs()
+            + ge * b2.abs()
+            + point(l1)
+            + point(l2)
+            + 2.0 * EPS64 * (1.0 + (l1 - l2).abs()),
+    )
+}
 
 /// The exact weights of slerp_shortest at λ: W₂ = sin(λΘ)/sin Θ, W₁ = cos(λΘ) - cos Θ · W₂, Θ the
 /// angle between q1 and σq2 (their limits 1 - λ and λ at Θ = 0), and sin Θ, cos Θ.
@@ -265,13 +381,7 @@ fn slerp_shortest_norm<A: Api>() -> Def<(Q, Q, f64)> {
         eval: |&(q1, q2, lambda)| {
             let out = A::slerp_shortest(q1, q2, lambda);
             let q2s = shortest_partner::<A>(q1, q2);
-            let (w1, w2, _, _) = slerp_weights(&q1, &q2s, lambda);
-            let (e1, e2) = (eta(&q1).abs(), eta(&q2).abs());
-            let eps = A::EPS;
-            let u = eps / 2.0;
-            let tol = (w1 * w1 * e1 + w2 * w2 * e2) / 2.0
-                + (w1 * w2).abs() * (gamma(4.0, eps) + (e1 + e2) / 2.0)
-                + (8.5 + 2.0 * (w1.abs() + w2.abs())) * u;
+            let tol = weight_norm_tol(&SHORTEST, &q1, &q2s, lambda, A::EPS);
             let err = norm_minus(&out, Dd::ONE).abs();
             Some(Compared::new(err, tol, &[norm(&out)], &[1.0]))
         },
@@ -388,36 +498,11 @@ fn slerp_shortest_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
         inputs: rate_inputs::<A>,
         eval: |&(q1, q2, l1, l2)| {
             let q2s = shortest_partner::<A>(q1, q2);
-            let theta = angle(&q1, &q2s);
-            let eps = A::EPS;
-            let u = eps / 2.0;
-            let (e1, e2) = (eta(&q1), eta(&q2));
-            let (s, c) = theta.sin_cos();
-            let delta = gamma(4.0, eps) + (e1.abs() + e2.abs()) / 2.0 + e1.abs() * c;
-            if s * s < 64.0 * delta {
-                return None;
-            }
+            let tol = weight_rate_tol(&SHORTEST, &q1, &q2s, l1, l2, A::EPS)?;
             let p1 = A::slerp_shortest(q1, q2, l1);
             let p2 = A::slerp_shortest(q1, q2, l2);
             let measured = angle(&p1, &p2);
-            let expected = wrap((l1 - l2) * theta);
-            let (s1, c1) = (l1 * theta).sin_cos();
-            let (s2, c2) = (l2 * theta).sin_cos();
-            let b1 = s1 * c1 - s2 * c2 - (l1 - l2) * s * c;
-            let b2 = s1 * s1 - s2 * s2 - (l1 - l2) * s * s;
-            let g1 = ((e1 - e2).abs() / 2.0 + delta * c) / (s * s);
-            let ge = delta / s;
-            let point = |l: f64| {
-                let (w1, w2, _, _) = slerp_weights(&q1, &q2s, l);
-                3.0 * u + 2.0 * u * w1.abs() + 7.5 * u * w2.abs()
-            };
-            let tol = (l1 - l2).abs() * theta * 2.0 * u
-                + (l1.abs() + l2.abs()) * theta * u
-                + g1 * b1.abs()
-                + ge * b2.abs()
-                + point(l1)
-                + point(l2)
-                + 2.0 * EPS64 * (1.0 + (l1 - l2).abs());
+            let expected = wrap((l1 - l2) * angle(&q1, &q2s));
             Some(Compared::new(
                 (measured - expected).abs(),
                 tol,
