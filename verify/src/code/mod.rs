@@ -32,6 +32,7 @@ pub fn take_missing_calls() -> Vec<&'static str> {
 
 use crate::{Check, Options};
 use api::round3;
+pub(crate) use rows::slerp_may_take_weights;
 use rows::{
     angular_velocity_round_trip, mul_norm, rotation_matrix_round_trip, slerp_constant_rate,
 };

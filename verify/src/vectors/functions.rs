@@ -1427,7 +1427,7 @@ fn arc(e: &mut Env, q1: &Q, q2: &Q, lambda: f64) -> ([Hp; 4], f64, f64) {
 
 fn slerp(e: &mut Env, a: &[Arg]) -> Expect {
     let (q1, q2, l) = (quat(&a[0]), quat(&a[1]), scalar(&a[2]));
-    let (out, _, ratio) = arc(e, &q1, &q2, l);
+    let (out, half, ratio) = arc(e, &q1, &q2, l);
     let u = e.u();
     let g4 = e.gamma(4.0);
     // d's error 2γ(4)|d| moves the axis v̂ by 2γ(4)/sin A, times |sin λA|: with the angle's
@@ -1442,11 +1442,8 @@ fn slerp(e: &mut Env, a: &[Arg]) -> Expect {
     // 1u more) where q₁, q₂ are unit to 16ε and q₁·q₂ is in [-29/32, 63/64]; there (widened by
     // a margin past the roundings of those conditions) the larger of the two bounds.
     let c: f64 = q1.iter().zip(&q2).map(|(a, b)| a * b).sum();
-    let eps = 2.0 * u;
-    let ee = eta(&q1).abs() + eta(&q2).abs();
-    let m = 8.0 * eps + ee;
-    if ee <= 24.0 * eps && (c - 5.0 / 128.0).abs() <= 121.0 / 128.0 + m {
-        let (_, half, _) = arc(e, &q1, &q2, l);
+    let e_sum = eta(&q1).abs() + eta(&q2).abs();
+    if crate::code::slerp_may_take_weights(c, e_sum, 2.0 * u) {
         bound = bound.max(weight_form_bound(e, &q1, &q2, l, half, 9.5));
     }
     Expect {

@@ -22,6 +22,7 @@ pub(super) use frame_motion::angular_velocity_round_trip;
 pub(super) use from_rotation_matrix::rotation_matrix_round_trip;
 pub(super) use multiplication::mul_norm;
 pub(super) use slerp::slerp_constant_rate;
+pub(crate) use slerp::slerp_may_take_weights;
 
 use super::api::Api;
 use super::runner::Suite;

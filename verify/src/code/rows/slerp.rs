@@ -69,7 +69,7 @@ fn slerp_norm<A: Api>() -> Def<(Q, Q, f64)> {
             let eps = A::EPS;
             let u = eps / 2.0;
             let arc = e1 / 2.0 + 5.5 * u + 2.0 * gamma(4.0, eps);
-            let tol = if slerp_may_take_weights::<A>(&q1, &q2) {
+            let tol = if may_take_weights::<A>(&q1, &q2) {
                 arc.max(weight_norm_tol(&LONG, &q1, &q2, lambda, eps))
             } else {
                 arc
@@ -127,7 +127,7 @@ fn slerp_end<A: Api>() -> Def<(Q, Q)> {
             let arc = (eta(&q1).abs() + eta(&q2).abs()) / 2.0
                 + 4.0 * gamma(4.0, eps)
                 + (slerp_angle_error(eps) / u + 1.25 + 5.5) * u;
-            let tol = if slerp_may_take_weights::<A>(&q1, &q2) {
+            let tol = if may_take_weights::<A>(&q1, &q2) {
                 let th = angle(&q1, &q2);
                 let weights = (20.0 + 2.0 * (th / th.tan()).abs() + 2.0 * th / th.sin())
                     * u
@@ -196,7 +196,7 @@ pub(in crate::code) fn slerp_constant_rate<A: Api>() -> Def<(Q, Q, f64, f64)> {
                 + point(l1)
                 + point(l2)
                 + 2.0 * EPS64;
-            let weights = slerp_may_take_weights::<A>(&q1, &q2)
+            let weights = may_take_weights::<A>(&q1, &q2)
                 .then(|| weight_rate_tol(&LONG, &q1, &q2, l1, l2, eps))
                 .flatten();
             let tol = weights.map_or(arc, |w| arc.max(w));
@@ -275,15 +275,20 @@ const LONG: WeightForm = WeightForm {
     clamp: false,
 };
 
-/// The generated slerp may take its weight form for (q1, q2): the conditions of its fast path,
-/// |‖q1‖² - 1| + |‖q2‖² - 1| ≤ 16ε and ĉ in [-29/32, 63/64], on the exact c* = q1 · q2 and η,
-/// widened past the rounding of the generated ĉ (γ(4)|q1||q2|) and of its norms, so that no pair
-/// it takes that way is held to the arc's bound alone.
-fn slerp_may_take_weights<A: Api>(q1: &Q, q2: &Q) -> bool {
+/// The generated slerp may take its weight form for (q1, q2) in a type of machine epsilon `eps`:
+/// the conditions of its fast path, |‖q1‖² - 1| + |‖q2‖² - 1| ≤ 16ε and ĉ in [-29/32, 63/64], on
+/// the exact c = q1 · q2 and e = |η1| + |η2|, widened past the rounding of the generated ĉ
+/// (γ(4)|q1||q2|) and of its norms, so that no pair it takes that way is held to the arc's bound
+/// alone. The vectors' tolerance of slerp asks the same.
+pub(crate) fn slerp_may_take_weights(c: f64, e: f64, eps: f64) -> bool {
+    let m = 8.0 * eps + e;
+    e <= 24.0 * eps && (c - 5.0 / 128.0).abs() <= 121.0 / 128.0 + m
+}
+
+/// [`slerp_may_take_weights`] for the stored inputs of module A.
+fn may_take_weights<A: Api>(q1: &Q, q2: &Q) -> bool {
     let c: f64 = q1.iter().zip(q2).map(|(a, b)| a * b).sum();
-    let e = eta(q1).abs() + eta(q2).abs();
-    let m = 8.0 * A::EPS + e;
-    e <= 24.0 * A::EPS && (c - 5.0 / 128.0).abs() <= 121.0 / 128.0 + m
+    slerp_may_take_weights(c, eta(q1).abs() + eta(q2).abs(), A::EPS)
 }
 
 /// The norm bound of a weight form (see [`slerp_shortest_norm`]): (W₁²|η1| + W₂²|η2|)/2 +
